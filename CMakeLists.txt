@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.22)
+project(cfswarm VERSION 0.1 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(CFSWARM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CFSWARM_WERROR "Treat warnings as errors" ON)
+
+find_package(PkgConfig REQUIRED)
+# Bullet in double precision: the define and the float64 libraries come together from one place.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+find_package(doctest REQUIRED)
+
+set(CFSWARM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
+    -Woverloaded-virtual)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12's -Wrestrict misfires on std::string concatenation (GCC bug 105329).
+  list(APPEND CFSWARM_WARNINGS -Wno-restrict)
+endif()
+if(CFSWARM_WERROR)
+  list(APPEND CFSWARM_WARNINGS -Werror)
+endif()
+if(CFSWARM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+function(cfswarm_library name)
+  add_library(${name} STATIC ${ARGN})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE ${CFSWARM_WARNINGS})
+endfunction()
+
+# Layers, each depending only on the ones before it: engine <- worlds <- vehicles <- swarm <- io.
+cfswarm_library(cfswarm_engine engine/clock.cc engine/bullet_world.cc)
+target_link_libraries(cfswarm_engine PUBLIC Eigen3::Eigen PRIVATE PkgConfig::BULLET)
+
+add_library(cfswarm_worlds INTERFACE)
+target_link_libraries(cfswarm_worlds INTERFACE cfswarm_engine)
+
+cfswarm_library(cfswarm_vehicles
+  vehicles/crazyflie2_params.cc vehicles/params_schema.cc vehicles/rotor_model.cc vehicles/imu.cc
+  vehicles/odometry.cc vehicles/complementary_filter.cc vehicles/crazys_controller.cc
+  vehicles/motor_speeds_controller.cc vehicles/setpoint_schedule.cc vehicles/vehicle.cc)
+target_link_libraries(cfswarm_vehicles PUBLIC cfswarm_worlds)
+
+cfswarm_library(cfswarm_swarm swarm/thread_pool.cc swarm/swarm.cc swarm/formation.cc)
+target_link_libraries(cfswarm_swarm PUBLIC cfswarm_vehicles Threads::Threads)
+
+cfswarm_library(cfswarm_io io/yaml_params.cc io/param_files.cc io/scenario.cc io/csv_log.cc
+  io/runner.cc io/bench.cc)
+target_link_libraries(cfswarm_io PUBLIC cfswarm_swarm yaml-cpp)
+target_compile_definitions(cfswarm_io PRIVATE CFSWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(cfswarm io/cfswarm_main.cc)
+target_link_libraries(cfswarm PRIVATE cfswarm_io)
+target_compile_options(cfswarm PRIVATE ${CFSWARM_WARNINGS})
+
+enable_testing()
+add_subdirectory(tests)

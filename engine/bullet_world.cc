@@ -1,0 +1,161 @@
+#include "engine/bullet_world.h"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+static_assert(sizeof(btScalar) == 8,
+              "cfswarm links Bullet in double precision (bullet-float64): compile and link must agree");
+
+namespace cfswarm {
+namespace {
+
+btVector3 ToBt(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+Eigen::Vector3d ToEigen(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+
+// Convex margins eat into small boxes; a Crazyflie is 3 cm tall, so keep the margin at 1 mm.
+constexpr double kCollisionMargin = 0.001;
+
+}  // namespace
+
+struct BulletWorld::Impl {
+  btDefaultCollisionConfiguration collision_config;
+  btCollisionDispatcher dispatcher{&collision_config};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
+
+  std::unique_ptr<btCollisionShape> ground_shape;
+  std::unique_ptr<btRigidBody> ground_body;
+  // Shapes are shared between bodies of the same size and mass properties.
+  std::vector<std::unique_ptr<btBoxShape>> shapes;
+  std::vector<std::unique_ptr<btDefaultMotionState>> motion_states;
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
+
+  btBoxShape* ShapeFor(const Eigen::Vector3d& size) {
+    const btVector3 half = ToBt(size * 0.5);
+    for (auto& shape : shapes) {
+      if (shape->getHalfExtentsWithMargin() == half) return shape.get();
+    }
+    auto shape = std::make_unique<btBoxShape>(half);
+    shape->setMargin(kCollisionMargin);
+    shapes.push_back(std::move(shape));
+    return shapes.back().get();
+  }
+
+  ~Impl() {
+    for (auto& body : bodies) world.removeRigidBody(body.get());
+    if (ground_body) world.removeRigidBody(ground_body.get());
+  }
+};
+
+BulletWorld::BulletWorld(const WorldConfig& config, double dt_s)
+    : impl_(std::make_unique<Impl>()), dt_s_(dt_s) {
+  if (!(dt_s > 0.0)) throw std::invalid_argument("physics step must be positive");
+  impl_->world.setGravity(ToBt(config.gravity_W));
+  // A swarm run must not depend on the order the solver happens to visit constraints in.
+  impl_->world.getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
+  if (config.ground) {
+    impl_->ground_shape = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0);
+    btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, impl_->ground_shape.get());
+    info.m_friction = config.ground_friction;
+    info.m_restitution = config.ground_restitution;
+    impl_->ground_body = std::make_unique<btRigidBody>(info);
+    impl_->ground_body->setUserIndex(ContactPair::kGround);
+    impl_->world.addRigidBody(impl_->ground_body.get());
+  }
+}
+
+BulletWorld::~BulletWorld() = default;
+
+int BulletWorld::AddBody(const BodySpec& spec) {
+  if (!(spec.mass_kg > 0.0)) throw std::invalid_argument("body mass must be positive");
+  if (!(spec.box_size_m.minCoeff() > 2.0 * kCollisionMargin)) {
+    throw std::invalid_argument("body box edges must exceed 2 mm");
+  }
+  btBoxShape* shape = impl_->ShapeFor(spec.box_size_m);
+  const btTransform pose(btQuaternion(spec.q_WB.x(), spec.q_WB.y(), spec.q_WB.z(), spec.q_WB.w()),
+                         ToBt(spec.p_W));
+  impl_->motion_states.push_back(std::make_unique<btDefaultMotionState>(pose));
+  btRigidBody::btRigidBodyConstructionInfo info(spec.mass_kg, impl_->motion_states.back().get(),
+                                                shape, ToBt(spec.inertia_kgm2));
+  info.m_friction = spec.friction;
+  info.m_restitution = spec.restitution;
+  // Drag is modelled explicitly by the rotors; Bullet adds none.
+  info.m_linearDamping = 0.0;
+  info.m_angularDamping = 0.0;
+  auto body = std::make_unique<btRigidBody>(info);
+  body->setActivationState(DISABLE_DEACTIVATION);
+  const int index = static_cast<int>(impl_->bodies.size());
+  body->setUserIndex(index);
+  impl_->world.addRigidBody(body.get());
+  impl_->bodies.push_back(std::move(body));
+  return index;
+}
+
+int BulletWorld::num_bodies() const { return static_cast<int>(impl_->bodies.size()); }
+
+void BulletWorld::SetWrench(int body, const Eigen::Vector3d& f_W, const Eigen::Vector3d& tau_W) {
+  btRigidBody* b = impl_->bodies[body].get();
+  b->clearForces();
+  b->applyCentralForce(ToBt(f_W));
+  b->applyTorque(ToBt(tau_W));
+}
+
+void BulletWorld::Step() {
+  // maxSubSteps = 0: one step of exactly dt, no interpolation, no internal clock.
+  impl_->world.stepSimulation(dt_s_, 0, dt_s_);
+
+  contacts_.clear();
+  btDispatcher* dispatcher = impl_->world.getDispatcher();
+  const int num_manifolds = dispatcher->getNumManifolds();
+  for (int m = 0; m < num_manifolds; ++m) {
+    const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
+    const int num_points = manifold->getNumContacts();
+    if (num_points == 0) continue;
+    double impulse = 0.0;
+    bool touching = false;
+    for (int i = 0; i < num_points; ++i) {
+      const btManifoldPoint& point = manifold->getContactPoint(i);
+      impulse += point.getAppliedImpulse();
+      touching = touching || point.getDistance() <= kCollisionMargin;
+    }
+    if (!touching) continue;
+    int a = manifold->getBody0()->getUserIndex();
+    int b = manifold->getBody1()->getUserIndex();
+    if (a > b) std::swap(a, b);
+    contacts_.push_back(
+        {a, b, impulse, ToEigen(manifold->getContactPoint(0).getPositionWorldOnB())});
+  }
+  // The manifold order is the broadphase's; sort so that consumers see a canonical order.
+  std::sort(contacts_.begin(), contacts_.end(), [](const ContactPair& l, const ContactPair& r) {
+    return l.body_a != r.body_a ? l.body_a < r.body_a : l.body_b < r.body_b;
+  });
+}
+
+BodyState BulletWorld::State(int body) const {
+  const btRigidBody* b = impl_->bodies[body].get();
+  const btTransform& pose = b->getCenterOfMassTransform();
+  const btQuaternion q = pose.getRotation();
+  BodyState state;
+  state.p_W = ToEigen(pose.getOrigin());
+  state.q_WB = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z());
+  state.v_W = ToEigen(b->getLinearVelocity());
+  state.w_B = ToEigen(pose.getBasis().transpose() * b->getAngularVelocity());
+  return state;
+}
+
+void BulletWorld::SetState(int body, const BodyState& state) {
+  btRigidBody* b = impl_->bodies[body].get();
+  const btTransform pose(
+      btQuaternion(state.q_WB.x(), state.q_WB.y(), state.q_WB.z(), state.q_WB.w()),
+      ToBt(state.p_W));
+  b->setCenterOfMassTransform(pose);
+  if (b->getMotionState()) b->getMotionState()->setWorldTransform(pose);
+  b->setLinearVelocity(ToBt(state.v_W));
+  b->setAngularVelocity(pose.getBasis() * ToBt(state.w_B));
+}
+
+}  // namespace cfswarm

@@ -1,0 +1,75 @@
+// The Bullet boundary. Bullet types never leave engine/: bodies are addressed by index and their
+// state crosses as Eigen types. The world does not own time: Step() advances exactly one fixed step.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <vector>
+
+namespace cfswarm {
+
+struct WorldConfig {
+  Eigen::Vector3d gravity_W{0.0, 0.0, -9.81};  // m/s^2
+  bool ground = true;                          // a static plane z = 0
+  double ground_friction = 0.6;                // -
+  double ground_restitution = 0.0;             // -
+};
+
+// A rigid box body whose origin is its centre of gravity.
+struct BodySpec {
+  double mass_kg = 0.0;
+  Eigen::Vector3d inertia_kgm2 = Eigen::Vector3d::Zero();  // principal moments, body frame
+  Eigen::Vector3d box_size_m = Eigen::Vector3d::Zero();    // collision box edge lengths
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
+  double friction = 0.6;
+  double restitution = 0.0;
+};
+
+struct BodyState {
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  // position of the centre of gravity, m
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  // linear velocity, m/s
+  Eigen::Vector3d w_B = Eigen::Vector3d::Zero();  // angular velocity in the body frame, rad/s
+};
+
+// Something a body touched during the last step. Bodies are indices; kGround for the plane.
+struct ContactPair {
+  static constexpr int kGround = -1;
+  int body_a = 0;
+  int body_b = 0;          // body_a < body_b, or kGround in body_a
+  double impulse_Ns = 0;   // sum of the normal impulses of the pair's contact points
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  // one contact point
+};
+
+class BulletWorld {
+ public:
+  BulletWorld(const WorldConfig& config, double dt_s);
+  ~BulletWorld();
+  BulletWorld(const BulletWorld&) = delete;
+  BulletWorld& operator=(const BulletWorld&) = delete;
+
+  // Bodies never sleep. Returns the body's index (0, 1, ... in insertion order).
+  int AddBody(const BodySpec& spec);
+  int num_bodies() const;
+
+  // The force (at the centre of gravity) and torque to apply during the next step, world frame.
+  // Bullet clears applied forces after every step, so callers set them before each Step().
+  void SetWrench(int body, const Eigen::Vector3d& f_W, const Eigen::Vector3d& tau_W);
+  // Advances exactly one step of dt_s, then gathers the contact pairs of that step.
+  void Step();
+
+  BodyState State(int body) const;
+  // Places a body (and zeroes its velocity); for tests and resets, not for the tick.
+  void SetState(int body, const BodyState& state);
+  const std::vector<ContactPair>& contacts() const { return contacts_; }
+  double dt_s() const { return dt_s_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::vector<ContactPair> contacts_;
+  double dt_s_;
+};
+
+}  // namespace cfswarm

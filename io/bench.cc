@@ -1,0 +1,129 @@
+#include "io/bench.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "io/input_error.h"
+#include "io/param_files.h"
+#include "io/scenario.h"
+
+namespace cfswarm {
+namespace {
+
+// Resident set size of this process, KiB (from /proc/self/status).
+double ResidentKiB(const char* field) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind(field, 0) == 0) return std::stod(line.substr(std::string(field).size()));
+  }
+  return 0;
+}
+
+BenchResult RunCase(const Scenario& scenario, int vehicles, int threads, double seconds) {
+  const double rss_before = ResidentKiB("VmRSS:");
+  VehicleGroup group = scenario.groups.front();
+  group.formation.count = vehicles;
+  group.formation.columns = 0;
+  SwarmConfig config = scenario.swarm;
+  config.vehicles = ExpandGroup(group, config.physics_rate_hz);
+  Swarm swarm(std::move(config), threads);
+  const Tick ticks = swarm.clock().TickAt(seconds);
+  const auto start = std::chrono::steady_clock::now();
+  for (Tick k = 0; k < ticks; ++k) swarm.Step();
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  BenchResult r;
+  r.vehicles = vehicles;
+  r.threads = threads;
+  r.sim_s = swarm.clock().seconds();
+  r.wall_s = wall_s;
+  const double vehicle_steps = static_cast<double>(ticks) * vehicles;
+  r.stack_us = 1e6 * swarm.times().stack_cpu_s / vehicle_steps;
+  r.physics_us = 1e6 * swarm.times().physics_cpu_s / vehicle_steps;
+  r.serial_us = 1e6 * swarm.times().serial_s / vehicle_steps;
+  r.memory_kib_per_vehicle = (ResidentKiB("VmHWM:") - rss_before) / vehicles;
+  return r;
+}
+
+// Each case runs in its own process, so that memory and caches of one case never flatter the next.
+bool RunIsolated(const Scenario& scenario, int vehicles, int threads, double seconds, BenchResult* out) {
+  int fds[2];
+  if (pipe(fds) != 0) return false;
+  const pid_t pid = fork();
+  if (pid < 0) return false;
+  if (pid == 0) {
+    close(fds[0]);
+    BenchResult r = RunCase(scenario, vehicles, threads, seconds);
+    const ssize_t written = write(fds[1], &r, sizeof(r));
+    _exit(written == static_cast<ssize_t>(sizeof(r)) ? 0 : 1);
+  }
+  close(fds[1]);
+  const ssize_t got = read(fds[0], out, sizeof(*out));
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return got == static_cast<ssize_t>(sizeof(*out)) && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+}  // namespace
+
+int RunBench(const BenchOptions& options) {
+  try {
+    const std::string path = options.scenario.empty()
+                                 ? (std::filesystem::path(DataDir()) / "scenarios" / "swarm_1000.yaml").string()
+                                 : options.scenario;
+    const Scenario scenario = LoadScenario(path);
+    if (scenario.groups.empty()) throw InputError(path + ": the benchmark needs a scenario with a 'swarms' entry");
+    const int rate = scenario.swarm.physics_rate_hz;
+    std::fprintf(stdout, "cfswarm bench: %s, full stack, %d Hz, %.1f simulated s per case, no logging\n",
+                 path.c_str(), rate, options.seconds);
+    std::fprintf(stdout, "%9s %7s %8s %8s %10s %14s %9s %9s %9s %9s %11s\n", "vehicles", "threads", "sim_s",
+                 "wall_s", "rtf", "veh-steps/s", "us/step", "stack_us", "bullet_us", "rest_us", "KiB/vehicle");
+    std::vector<BenchResult> results;
+    for (int n : options.vehicles) {
+      for (int t : options.threads) {
+        BenchResult r;
+        if (!RunIsolated(scenario, n, t, options.seconds, &r)) {
+          std::fprintf(stderr, "cfswarm bench: the case %d vehicles x %d threads failed\n", n, t);
+          return 1;
+        }
+        const double us = 1e6 * r.wall_s / (r.sim_s * rate * n);
+        std::fprintf(stdout, "%9d %7d %8.2f %8.3f %10.1f %14.4g %9.3f %9.3f %9.3f %9.3f %11.2f\n", n, t, r.sim_s,
+                     r.wall_s, r.real_time_factor(), r.vehicle_steps_per_s(rate), us, r.stack_us, r.physics_us,
+                     r.serial_us, r.memory_kib_per_vehicle);
+        std::fflush(stdout);
+        results.push_back(r);
+      }
+    }
+    if (!options.json_path.empty()) {
+      std::ofstream json(options.json_path);
+      if (!json) throw InputError(options.json_path + ": cannot open the file for writing");
+      json << "{\"physics_rate_hz\": " << rate << ", \"cases\": [\n";
+      for (std::size_t i = 0; i < results.size(); ++i) {
+        const BenchResult& r = results[i];
+        json << "  {\"vehicles\": " << r.vehicles << ", \"threads\": " << r.threads << ", \"sim_s\": " << r.sim_s
+             << ", \"wall_s\": " << r.wall_s << ", \"real_time_factor\": " << r.real_time_factor()
+             << ", \"vehicle_steps_per_s\": " << r.vehicle_steps_per_s(rate) << ", \"stack_us\": " << r.stack_us
+             << ", \"bullet_us\": " << r.physics_us << ", \"rest_us\": " << r.serial_us
+             << ", \"memory_kib_per_vehicle\": " << r.memory_kib_per_vehicle << "}"
+             << (i + 1 < results.size() ? ",\n" : "\n");
+      }
+      json << "]}\n";
+    }
+    return 0;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "cfswarm: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "cfswarm: %s\n", e.what());
+    return 2;
+  }
+}
+
+}  // namespace cfswarm

@@ -1,0 +1,189 @@
+// The cfswarm command line: run a scenario, or benchmark the engine.
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/bench.h"
+#include "io/runner.h"
+
+namespace {
+
+constexpr const char* kHelp = R"(cfswarm - a software-in-the-loop simulator for swarms of Crazyflie 2.0
+
+Usage:
+  cfswarm run SCENARIO.yaml [options]   run a scenario headless
+  cfswarm bench [options]               measure speed for a range of swarm sizes and threads
+  cfswarm --help | --version
+
+run options:
+  --duration S          simulated seconds (default: the scenario's 'duration')
+  --seed N              random seed of the sensor noise (default: the scenario's 'seed')
+  --threads N           worker threads including the main one (default: the number of cores);
+                        results are bit-identical for any N
+  --log FILE.csv        write the state log (README "Log columns")
+  --log-rate HZ         rows per vehicle per simulated second (default: the scenario's log.rate,
+                        else 100); must divide the physics rate
+  --log-vehicles A,B    log only these vehicle ids (default: the scenario's log.vehicles, else all)
+  --contacts FILE.csv   write every contact event (time, bodies, impulse, crash)
+  --plot FILE.png       plot the run (one vehicle: states against time; a swarm: top view of the
+                        tracks and z against time); needs python3-matplotlib
+  --realtime            pace the simulation to the wall clock (default: as fast as possible)
+  --quiet               print only errors
+
+bench options:
+  --vehicles LIST       swarm sizes (default 1,10,100,1000,10000)
+  --threads LIST        thread counts (default 1,2)
+  --seconds S           simulated seconds per case (default 2)
+  --scenario FILE       the scenario whose first swarm is replicated (default scenarios/swarm_1000.yaml)
+  --json FILE           also write the results as JSON
+
+Exit status: 0 success, 1 the simulation failed (a vehicle's state went non-finite), 2 bad input.
+Scenario format, log columns, model and architecture: README.md.
+)";
+
+[[noreturn]] void Usage(const std::string& message) {
+  std::fprintf(stderr, "cfswarm: %s\nTry 'cfswarm --help'.\n", message.c_str());
+  std::exit(2);
+}
+
+double ParseDouble(const std::string& flag, const std::string& text, double lo) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !(v >= lo) || v > 1e12) {
+    Usage(flag + " expects a number >= " + std::to_string(lo) + ", got '" + text + "'");
+  }
+  return v;
+}
+
+long ParseInt(const std::string& flag, const std::string& text, long lo) {
+  char* end = nullptr;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || v < lo) {
+    Usage(flag + " expects a whole number >= " + std::to_string(lo) + ", got '" + text + "'");
+  }
+  return v;
+}
+
+std::vector<std::string> Split(const std::string& text) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = text.find(',', start);
+    const std::string part = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (!part.empty()) parts.push_back(part);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return parts;
+}
+
+// Walks "--flag value" pairs.
+class Args {
+ public:
+  Args(int argc, char** argv, int first) : args_(argv + first, argv + argc) {}
+  bool Next(std::string* flag) {
+    if (i_ >= args_.size()) return false;
+    *flag = args_[i_++];
+    return true;
+  }
+  std::string Value(const std::string& flag) {
+    if (i_ >= args_.size()) Usage(flag + " needs a value");
+    return args_[i_++];
+  }
+
+ private:
+  std::vector<std::string> args_;
+  std::size_t i_ = 0;
+};
+
+int Run(int argc, char** argv) {
+  cfswarm::RunOptions options;
+  Args args(argc, argv, 2);
+  std::string flag;
+  while (args.Next(&flag)) {
+    if (flag == "--help" || flag == "-h") {
+      std::fputs(kHelp, stdout);
+      return 0;
+    } else if (flag == "--duration") {
+      options.duration_s = ParseDouble(flag, args.Value(flag), 0.0);
+    } else if (flag == "--seed") {
+      options.seed = static_cast<std::uint64_t>(ParseInt(flag, args.Value(flag), 0));
+    } else if (flag == "--threads") {
+      options.threads = static_cast<int>(ParseInt(flag, args.Value(flag), 1));
+    } else if (flag == "--log") {
+      options.log_path = args.Value(flag);
+    } else if (flag == "--log-rate") {
+      options.log_rate_hz = ParseDouble(flag, args.Value(flag), 1e-9);
+    } else if (flag == "--log-vehicles") {
+      options.log_vehicles = Split(args.Value(flag));
+    } else if (flag == "--contacts") {
+      options.contacts_path = args.Value(flag);
+    } else if (flag == "--plot") {
+      options.plot_path = args.Value(flag);
+    } else if (flag == "--realtime") {
+      options.realtime = true;
+    } else if (flag == "--quiet") {
+      options.quiet = true;
+    } else if (!flag.empty() && flag[0] == '-') {
+      Usage("unknown option '" + flag + "' for 'run'");
+    } else if (options.scenario.empty()) {
+      options.scenario = flag;
+    } else {
+      Usage("'run' takes one scenario file, got a second: '" + flag + "'");
+    }
+  }
+  if (options.scenario.empty()) Usage("'run' needs a scenario file");
+  return cfswarm::RunScenario(options);
+}
+
+int Bench(int argc, char** argv) {
+  cfswarm::BenchOptions options;
+  Args args(argc, argv, 2);
+  std::string flag;
+  auto int_list = [&](const std::string& f, const std::string& text) {
+    std::vector<int> out;
+    for (const auto& part : Split(text)) out.push_back(static_cast<int>(ParseInt(f, part, 1)));
+    if (out.empty()) Usage(f + " needs a comma-separated list");
+    return out;
+  };
+  while (args.Next(&flag)) {
+    if (flag == "--help" || flag == "-h") {
+      std::fputs(kHelp, stdout);
+      return 0;
+    } else if (flag == "--vehicles") {
+      options.vehicles = int_list(flag, args.Value(flag));
+    } else if (flag == "--threads") {
+      options.threads = int_list(flag, args.Value(flag));
+    } else if (flag == "--seconds") {
+      options.seconds = ParseDouble(flag, args.Value(flag), 1e-3);
+    } else if (flag == "--scenario") {
+      options.scenario = args.Value(flag);
+    } else if (flag == "--json") {
+      options.json_path = args.Value(flag);
+    } else {
+      Usage("unknown option '" + flag + "' for 'bench'");
+    }
+  }
+  return cfswarm::RunBench(options);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) Usage("missing command");
+  const std::string command = argv[1];
+  if (command == "--help" || command == "-h" || command == "help") {
+    std::fputs(kHelp, stdout);
+    return 0;
+  }
+  if (command == "--version") {
+    std::puts("cfswarm 0.1");
+    return 0;
+  }
+  if (command == "run") return Run(argc, argv);
+  if (command == "bench") return Bench(argc, argv);
+  Usage("unknown command '" + command + "'");
+}

@@ -1,0 +1,128 @@
+#include "io/csv_log.h"
+
+#include <algorithm>
+#include <charconv>
+
+#include "engine/rotation.h"
+#include "io/input_error.h"
+
+namespace cfswarm {
+namespace {
+
+std::FILE* OpenForWriting(const std::string& path) {
+  std::FILE* file = std::fopen(path.c_str(), "w");
+  if (!file) throw InputError(path + ": cannot open the file for writing");
+  return file;
+}
+
+void AppendNumber(std::string* line, double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  line->append(buffer, result.ptr);
+}
+
+}  // namespace
+
+CsvLog::CsvLog(const std::string& path, const Swarm& swarm, std::vector<int> vehicles)
+    : file_(OpenForWriting(path)), path_(path), vehicles_(std::move(vehicles)) {
+  for (int i : vehicles_) {
+    const Vehicle& v = swarm.vehicle(i);
+    estimator_columns_ = estimator_columns_ || v.has_estimator();
+    for (const char* name : v.controller().TelemetryNames()) {
+      if (std::find(telemetry_columns_.begin(), telemetry_columns_.end(), name) ==
+          telemetry_columns_.end()) {
+        telemetry_columns_.emplace_back(name);
+      }
+    }
+  }
+  std::string header =
+      "t,id,x,y,z,qw,qx,qy,qz,roll,pitch,yaw,vx,vy,vz,p,q,r,w0,w1,w2,w3,x_ref,y_ref,z_ref,yaw_ref";
+  if (estimator_columns_) header += ",roll_est,pitch_est,yaw_est";
+  for (const auto& name : telemetry_columns_) header += "," + name;
+  header += ",status\n";
+  std::fputs(header.c_str(), file_);
+}
+
+CsvLog::~CsvLog() {
+  if (file_) std::fclose(file_);
+}
+
+void CsvLog::Number(double value) {
+  line_ += ',';
+  AppendNumber(&line_, value);
+}
+
+void CsvLog::Write(const Swarm& swarm) {
+  const double t = swarm.clock().seconds();
+  double telemetry[16];
+  for (int i : vehicles_) {
+    const Vehicle& v = swarm.vehicle(i);
+    const BodyState& s = swarm.state(i);
+    const RotorSpeeds& w = swarm.rotor_speeds(i);
+    const Eigen::Vector3d rpy = EulerZyx(s.q_WB);
+    line_.clear();
+    AppendNumber(&line_, t);
+    line_ += ',';
+    line_ += v.id();
+    for (double x : {s.p_W.x(), s.p_W.y(), s.p_W.z(), s.q_WB.w(), s.q_WB.x(), s.q_WB.y(),
+                     s.q_WB.z(), rpy.x(), rpy.y(), rpy.z(), s.v_W.x(), s.v_W.y(), s.v_W.z(),
+                     s.w_B.x(), s.w_B.y(), s.w_B.z(), w[0], w[1], w[2], w[3]}) {
+      Number(x);
+    }
+    const Setpoint& sp = v.setpoint();
+    if (sp.kind == SetpointKind::kIdle) {
+      line_ += ",,,,";
+    } else {
+      for (double x : {sp.p_W.x(), sp.p_W.y(), sp.p_W.z(), sp.yaw_rad}) Number(x);
+    }
+    if (estimator_columns_) {
+      if (v.has_estimator()) {
+        for (int k = 0; k < 3; ++k) Number(v.estimate().rpy[k]);
+      } else {
+        line_ += ",,,";
+      }
+    }
+    const auto names = v.controller().TelemetryNames();
+    v.controller().Telemetry(telemetry);
+    for (const auto& column : telemetry_columns_) {
+      const auto it = std::find_if(names.begin(), names.end(),
+                                   [&](const char* n) { return column == n; });
+      if (it == names.end()) {
+        line_ += ',';
+      } else {
+        Number(telemetry[it - names.begin()]);
+      }
+    }
+    line_ += ',';
+    line_ += ToString(v.status());
+    line_ += '\n';
+    std::fwrite(line_.data(), 1, line_.size(), file_);
+  }
+}
+
+ContactLog::ContactLog(const std::string& path) : file_(OpenForWriting(path)) {
+  std::fputs("t,a,b,impulse,x,y,z,crash\n", file_);
+}
+
+ContactLog::~ContactLog() {
+  if (file_) std::fclose(file_);
+}
+
+void ContactLog::Write(const Swarm& swarm) {
+  for (const ContactEvent& e : swarm.new_contacts()) {
+    std::string line;
+    AppendNumber(&line, static_cast<double>(e.tick) / swarm.clock().rate_hz);
+    for (int body : {e.vehicle_a, e.vehicle_b}) {
+      line += ',';
+      line += body == ContactPair::kGround ? std::string("ground") : swarm.vehicle(body).id();
+    }
+    for (double x : {e.impulse_Ns, e.p_W.x(), e.p_W.y(), e.p_W.z()}) {
+      line += ',';
+      AppendNumber(&line, x);
+    }
+    line += e.crash ? ",1\n" : ",0\n";
+    std::fputs(line.c_str(), file_);
+  }
+}
+
+}  // namespace cfswarm

@@ -1,0 +1,27 @@
+// Vehicle profiles, controller gains and estimator parameters from their files. A name without a
+// slash and without ".yaml" is a shipped file (vehicles/profiles/NAME.yaml and so on); anything
+// else is a path, relative to the file that names it.
+#pragma once
+
+#include <string>
+
+#include "vehicles/complementary_filter.h"
+#include "vehicles/crazyflie2_params.h"
+#include "vehicles/crazys_controller.h"
+
+namespace cfswarm {
+
+// The folder holding vehicles/, scenarios/ and tools/: $CFSWARM_DATA_DIR, else the source tree.
+std::string DataDir();
+
+// Resolves a shipped name or a path; throws InputError naming `from_file` if it does not exist.
+std::string ResolveParamFile(const std::string& name_or_path, const std::string& shipped_dir,
+                             const std::string& from_file);
+
+// A profile may start with `base: NAME` and override some keys of that profile.
+Crazyflie2Params LoadProfile(const std::string& name_or_path, const std::string& from_file = "");
+CrazySGains LoadCrazySGains(const std::string& name_or_path, const std::string& from_file = "");
+ComplementaryFilterParams LoadFilterParams(const std::string& name_or_path,
+                                           const std::string& from_file = "");
+
+}  // namespace cfswarm

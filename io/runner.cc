@@ -1,0 +1,179 @@
+#include "io/runner.h"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+#include <unistd.h>
+
+#include "io/csv_log.h"
+#include "io/input_error.h"
+#include "io/param_files.h"
+#include "io/scenario.h"
+
+namespace cfswarm {
+namespace {
+
+using SteadyClock = std::chrono::steady_clock;
+
+std::string ShellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+void PrintSummary(const Swarm& swarm, double wall_s) {
+  const double sim_s = swarm.clock().seconds();
+  const double steps = static_cast<double>(swarm.clock().tick) * swarm.size();
+  std::fprintf(stderr, "done: %.2f s simulated in %.3f s wall, real-time factor %.1fx, %.3g vehicle-steps/s, %d thread(s)\n",
+               sim_s, wall_s, sim_s / wall_s, steps / wall_s, swarm.threads());
+  std::fprintf(stderr, "contacts: %lld (crashes: %lld)\n",
+               static_cast<long long>(swarm.contact_count()), static_cast<long long>(swarm.crash_count()));
+  // Distance of each vehicle to its active position set-point.
+  double worst = -1, sum = 0;
+  int flying = 0, worst_i = -1;
+  for (int i = 0; i < swarm.size(); ++i) {
+    const Setpoint& sp = swarm.vehicle(i).setpoint();
+    if (sp.kind != SetpointKind::kPosition) continue;
+    const double d = (swarm.state(i).p_W - sp.p_W).norm();
+    sum += d;
+    ++flying;
+    if (d > worst) {
+      worst = d;
+      worst_i = i;
+    }
+  }
+  if (flying > 0) {
+    std::fprintf(stderr, "distance to set-point: mean %.2f cm, max %.2f cm (%s), %d vehicle(s) with a position set-point\n",
+                 100 * sum / flying, 100 * worst, swarm.vehicle(worst_i).id().c_str(), flying);
+  }
+  if (swarm.size() <= 8) {
+    for (int i = 0; i < swarm.size(); ++i) {
+      const BodyState& s = swarm.state(i);
+      std::fprintf(stderr, "  %-8s x %+.4f y %+.4f z %+.4f m  status %s\n", swarm.vehicle(i).id().c_str(),
+                   s.p_W.x(), s.p_W.y(), s.p_W.z(), ToString(swarm.vehicle(i).status()));
+    }
+  }
+}
+
+}  // namespace
+
+int DefaultThreads() {
+  const unsigned n = std::thread::hardware_concurrency();
+  return n == 0 ? 1 : static_cast<int>(n);
+}
+
+std::string PythonForPlots() {
+  if (const char* p = std::getenv("CFSWARM_PYTHON"); p && *p) return p;
+  if (std::filesystem::exists("/usr/bin/python3")) return "/usr/bin/python3";
+  return "python3";
+}
+
+int RunScenario(const RunOptions& options) {
+  try {
+    Scenario scenario = LoadScenario(options.scenario);
+    if (options.seed) scenario.swarm.seed = *options.seed;
+    const double duration_s = options.duration_s.value_or(scenario.duration_s);
+    const double log_rate_hz = options.log_rate_hz.value_or(scenario.log.rate_hz);
+    const int threads = options.threads.value_or(DefaultThreads());
+    Swarm swarm(std::move(scenario.swarm), threads);
+    const Clock& clock = swarm.clock();
+    const Tick end_tick = clock.TickAt(duration_s);
+
+    const double ticks_per_row = clock.rate_hz / log_rate_hz;
+    if (std::abs(ticks_per_row - std::round(ticks_per_row)) > 1e-9 || ticks_per_row < 1) {
+      throw InputError("--log-rate " + std::to_string(log_rate_hz) + " Hz does not divide the physics rate of " +
+                       std::to_string(clock.rate_hz) + " Hz");
+    }
+    const Tick log_divisor = static_cast<Tick>(std::llround(ticks_per_row));
+
+    std::vector<int> logged;
+    const auto& names = options.log_vehicles.empty() ? scenario.log.vehicles : options.log_vehicles;
+    if (names.empty()) {
+      for (int i = 0; i < swarm.size(); ++i) logged.push_back(i);
+    } else {
+      for (const std::string& id : names) {
+        const int i = swarm.IndexOf(id);
+        if (i < 0) throw InputError("--log-vehicles: unknown vehicle id '" + id + "'");
+        logged.push_back(i);
+      }
+    }
+    std::string log_path = options.log_path;
+    bool temporary_log = false;
+    if (log_path.empty() && !options.plot_path.empty()) {
+      log_path = (std::filesystem::temp_directory_path() /
+                  ("cfswarm_" + std::to_string(::getpid()) + ".csv")).string();
+      temporary_log = true;
+    }
+    std::unique_ptr<CsvLog> log;
+    if (!log_path.empty()) log = std::make_unique<CsvLog>(log_path, swarm, logged);
+    std::unique_ptr<ContactLog> contacts;
+    if (!options.contacts_path.empty()) contacts = std::make_unique<ContactLog>(options.contacts_path);
+
+    if (!options.quiet) {
+      std::fprintf(stderr, "cfswarm: %s: %d vehicle(s), %.1f s at %d Hz, %d thread(s)%s\n",
+                   options.scenario.c_str(), swarm.size(), duration_s, clock.rate_hz, threads,
+                   options.realtime ? ", real time" : "");
+    }
+    const auto start = SteadyClock::now();
+    auto last_report = start;
+    Tick report_tick = 0;
+    int status = 0;
+    for (;;) {
+      if (log && clock.tick % log_divisor == 0) log->Write(swarm);
+      if (clock.tick >= end_tick) break;
+      swarm.Step();
+      if (contacts) contacts->Write(swarm);
+      if (!swarm.healthy()) {
+        std::fprintf(stderr, "cfswarm: simulation stopped: %s\n", swarm.health_message().c_str());
+        if (log) log->Write(swarm);
+        status = 1;
+        break;
+      }
+      if (options.realtime) {
+        const auto due = start + std::chrono::duration<double>(clock.seconds());
+        std::this_thread::sleep_until(due);
+      }
+      if ((clock.tick & 255) == 0 && !options.quiet) {
+        const auto now = SteadyClock::now();
+        const double since = std::chrono::duration<double>(now - last_report).count();
+        if (since >= 1.0) {
+          const double rtf = static_cast<double>(clock.tick - report_tick) / clock.rate_hz / since;
+          std::fprintf(stderr, "  t = %7.2f / %.2f s  (%3.0f%%)  real-time factor %.1fx\n", clock.seconds(),
+                       duration_s, 100.0 * clock.seconds() / duration_s, rtf);
+          last_report = now;
+          report_tick = clock.tick;
+        }
+      }
+    }
+    const double wall_s = std::chrono::duration<double>(SteadyClock::now() - start).count();
+    log.reset();
+    contacts.reset();
+    if (!options.quiet) PrintSummary(swarm, wall_s);
+    if (!log_path.empty() && !temporary_log && !options.quiet) std::fprintf(stderr, "log: %s\n", log_path.c_str());
+
+    if (!options.plot_path.empty()) {
+      const std::string script = (std::filesystem::path(DataDir()) / "tools" / "plot_log.py").string();
+      const std::string command = ShellQuote(PythonForPlots()) + " " + ShellQuote(script) + " " +
+                                  ShellQuote(log_path) + " -o " + ShellQuote(options.plot_path);
+      const int rc = std::system(command.c_str());
+      if (temporary_log) std::filesystem::remove(log_path);
+      if (rc != 0) {
+        std::fprintf(stderr, "cfswarm: the plot failed (%s)\n", command.c_str());
+        return status != 0 ? status : 1;
+      }
+      if (!options.quiet) std::fprintf(stderr, "plot: %s\n", options.plot_path.c_str());
+    }
+    return status;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "cfswarm: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "cfswarm: %s: %s\n", options.scenario.c_str(), e.what());
+    return 2;
+  }
+}
+
+}  // namespace cfswarm

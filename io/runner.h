@@ -1,0 +1,34 @@
+// `cfswarm run`: load a scenario, step the swarm, log, plot, report.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cfswarm {
+
+struct RunOptions {
+  std::string scenario;
+  std::optional<double> duration_s;
+  std::optional<std::uint64_t> seed;
+  std::optional<int> threads;          // default: the number of cores
+  std::string log_path;                // CSV log ("" : none, unless a plot needs one)
+  std::optional<double> log_rate_hz;   // default: the scenario's log.rate (100 Hz)
+  std::vector<std::string> log_vehicles;  // default: the scenario's log.vehicles, else all
+  std::string contacts_path;           // CSV of contact events
+  std::string plot_path;               // PNG
+  bool realtime = false;
+  bool quiet = false;
+};
+
+// Returns the process exit status: 0 success, 1 the simulation failed (non-finite state),
+// 2 bad input; the message has been printed to stderr.
+int RunScenario(const RunOptions& options);
+
+// The Python interpreter that has Debian's matplotlib: $CFSWARM_PYTHON, else /usr/bin/python3.
+std::string PythonForPlots();
+
+int DefaultThreads();
+
+}  // namespace cfswarm

@@ -1,0 +1,415 @@
+#include "io/scenario.h"
+
+#include <cmath>
+#include <set>
+
+#include "io/param_files.h"
+#include "io/yaml_params.h"
+#include "vehicles/params_schema.h"
+
+namespace cfswarm {
+namespace {
+
+// Reading one file: every helper knows the file's name for its messages.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+  const std::string& file() const { return file_; }
+
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key, const std::string& msg) const {
+    FailAt(file_, node, key, msg);
+  }
+
+  // Rejects keys of `map` not in `allowed`.
+  void Keys(const YAML::Node& map, const std::string& where, std::initializer_list<const char*> allowed) const {
+    if (!map.IsMap()) Fail(map, where, "expected a map");
+    for (const auto& item : map) {
+      const std::string key = item.first.as<std::string>();
+      bool ok = false;
+      for (const char* a : allowed) ok = ok || key == a;
+      if (!ok) {
+        std::string list;
+        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+        Fail(item.first, Join(where, key), "unknown key (expected one of: " + list + ")");
+      }
+    }
+  }
+
+  double Number(const YAML::Node& node, const std::string& key, double lo = -INFINITY,
+                double hi = INFINITY) const {
+    const double v = ReadNumber(file_, node, key);
+    if (v < lo || v > hi) {
+      Fail(node, key, "value " + FormatNumber(v) + " is outside [" + FormatNumber(lo) + ", " +
+                          FormatNumber(hi) + "]");
+    }
+    return v;
+  }
+
+  int Integer(const YAML::Node& node, const std::string& key, int lo, int hi) const {
+    const double v = Number(node, key, lo, hi);
+    if (v != std::round(v)) Fail(node, key, "expected a whole number");
+    return static_cast<int>(v);
+  }
+
+  std::string String(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) Fail(node, key, "expected a string");
+    return node.Scalar();
+  }
+
+  bool Bool(const YAML::Node& node, const std::string& key) const {
+    bool b = false;
+    if (!node.IsScalar() || !YAML::convert<bool>::decode(node, b)) Fail(node, key, "expected true or false");
+    return b;
+  }
+
+  Eigen::Vector3d Vector3(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsSequence() || node.size() != 3) Fail(node, key, "expected a list of 3 numbers");
+    return {Number(node[0], key), Number(node[1], key), Number(node[2], key)};
+  }
+
+  const YAML::Node& Sequence(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsSequence()) Fail(node, key, "expected a list");
+    return node;
+  }
+
+  static std::string Join(const std::string& a, const std::string& b) {
+    return a.empty() ? b : a + "." + b;
+  }
+  static std::string Index(const std::string& a, std::size_t i) {
+    return a + "[" + std::to_string(i) + "]";
+  }
+
+ private:
+  std::string file_;
+};
+
+std::vector<ActionSpec> ReadActions(const Reader& r, const YAML::Node& list, const std::string& where) {
+  std::vector<ActionSpec> actions;
+  double last_t = -INFINITY;
+  for (std::size_t i = 0; i < r.Sequence(list, where).size(); ++i) {
+    const YAML::Node& e = list[i];
+    const std::string at = Reader::Index(where, i);
+    r.Keys(e, at, {"t", "pos", "rel", "yaw", "action", "speed"});
+    ActionSpec a;
+    if (!e["t"]) r.Fail(e, at, "missing key 't' (time, s)");
+    a.t_s = r.Number(e["t"], Reader::Join(at, "t"), 0.0);
+    if (a.t_s < last_t) r.Fail(e["t"], Reader::Join(at, "t"), "set-points must be in time order");
+    last_t = a.t_s;
+    const std::string action = e["action"] ? r.String(e["action"], Reader::Join(at, "action")) : "goto";
+    if (action == "goto") {
+      a.kind = ScheduledAction::Kind::kGoTo;
+      if (e["pos"] && e["rel"]) r.Fail(e, at, "give either 'pos' or 'rel', not both");
+      if (e["pos"]) {
+        a.p = r.Vector3(e["pos"], Reader::Join(at, "pos"));
+      } else if (e["rel"]) {
+        a.p = r.Vector3(e["rel"], Reader::Join(at, "rel"));
+        a.relative = true;
+      } else {
+        r.Fail(e, at, "a goto set-point needs 'pos' (world) or 'rel' (x, y from the spawn point, z absolute)");
+      }
+      if (e["yaw"]) a.yaw_rad = r.Number(e["yaw"], Reader::Join(at, "yaw"));
+      if (e["speed"]) r.Fail(e["speed"], Reader::Join(at, "speed"), "'speed' belongs to 'action: land'");
+    } else if (action == "land" || action == "stop") {
+      a.kind = action == "land" ? ScheduledAction::Kind::kLand : ScheduledAction::Kind::kStop;
+      if (e["pos"] || e["rel"] || e["yaw"]) r.Fail(e, at, "'" + action + "' takes no position or yaw");
+      if (e["speed"]) {
+        if (action == "stop") r.Fail(e["speed"], Reader::Join(at, "speed"), "'stop' takes no speed");
+        a.land_speed_mps = r.Number(e["speed"], Reader::Join(at, "speed"), 0.01, 5.0);
+      }
+    } else {
+      r.Fail(e["action"], Reader::Join(at, "action"), "unknown action '" + action + "' (goto, land, stop)");
+    }
+    actions.push_back(a);
+  }
+  return actions;
+}
+
+std::vector<DisturbanceSpec> ReadDisturbances(const Reader& r, const YAML::Node& list,
+                                              const std::string& where) {
+  std::vector<DisturbanceSpec> out;
+  for (std::size_t i = 0; i < r.Sequence(list, where).size(); ++i) {
+    const YAML::Node& e = list[i];
+    const std::string at = Reader::Index(where, i);
+    r.Keys(e, at, {"t", "duration", "force", "torque"});
+    DisturbanceSpec d;
+    if (!e["t"] || !e["duration"]) r.Fail(e, at, "a disturbance needs 't' and 'duration' (s)");
+    d.t_s = r.Number(e["t"], Reader::Join(at, "t"), 0.0);
+    d.duration_s = r.Number(e["duration"], Reader::Join(at, "duration"), 0.0);
+    if (e["force"]) d.f_W = r.Vector3(e["force"], Reader::Join(at, "force"));
+    if (e["torque"]) d.tau_B = r.Vector3(e["torque"], Reader::Join(at, "torque"));
+    out.push_back(d);
+  }
+  return out;
+}
+
+std::vector<MotorSpeedsSpec> ReadMotorSpeeds(const Reader& r, const YAML::Node& list,
+                                             const std::string& where, double max_speed) {
+  std::vector<MotorSpeedsSpec> out;
+  double last_t = -INFINITY;
+  for (std::size_t i = 0; i < r.Sequence(list, where).size(); ++i) {
+    const YAML::Node& e = list[i];
+    const std::string at = Reader::Index(where, i);
+    r.Keys(e, at, {"t", "omega"});
+    MotorSpeedsSpec m;
+    if (!e["t"] || !e["omega"]) r.Fail(e, at, "an entry needs 't' (s) and 'omega' (4 speeds, rad/s)");
+    m.t_s = r.Number(e["t"], Reader::Join(at, "t"), 0.0);
+    if (m.t_s < last_t) r.Fail(e["t"], Reader::Join(at, "t"), "entries must be in time order");
+    last_t = m.t_s;
+    const YAML::Node& w = e["omega"];
+    if (!w.IsSequence() || w.size() != 4) r.Fail(w, Reader::Join(at, "omega"), "expected 4 rotor speeds");
+    for (int k = 0; k < 4; ++k) m.omega[k] = r.Number(w[k], Reader::Join(at, "omega"), 0.0, max_speed);
+    out.push_back(m);
+  }
+  return out;
+}
+
+// The keys a vehicle and a template share.
+// Every loop rate of a vehicle must divide the physics rate; say which key does not.
+void CheckRates(const Reader& r, const YAML::Node& v, const std::string& at, const VehicleSpec& spec,
+                int physics_rate_hz) {
+  std::vector<std::pair<std::string, int>> rates = {{"params.imu.rate", spec.params.imu.rate_hz}};
+  if (spec.controller == ControllerKind::kCrazyS) {
+    rates.push_back({"controller_params.rates.position", spec.crazys.position_rate_hz});
+    rates.push_back({"controller_params.rates.attitude", spec.crazys.attitude_rate_hz});
+    rates.push_back({"controller_params.rates.rate", spec.crazys.rate_rate_hz});
+  }
+  if (spec.estimator == EstimatorKind::kComplementary) {
+    rates.push_back({"estimator_params.rate", spec.filter.rate_hz});
+  }
+  for (const auto& [key, hz] : rates) {
+    if (hz <= 0 || physics_rate_hz % hz != 0) {
+      r.Fail(v, Reader::Join(at, key),
+             std::to_string(hz) + " Hz does not divide the physics rate of " +
+                 std::to_string(physics_rate_hz) + " Hz");
+    }
+  }
+  const double latency_ticks = spec.params.odometry.latency_s * physics_rate_hz;
+  if (std::abs(latency_ticks - std::round(latency_ticks)) > 1e-9) {
+    r.Fail(v, Reader::Join(at, "params.odometry.latency"), "must be a whole number of physics ticks");
+  }
+}
+
+void ReadVehicleBody(const Reader& r, const YAML::Node& v, const std::string& at, int physics_rate_hz,
+                     VehicleTemplate* out) {
+  VehicleSpec& spec = out->spec;
+  const std::string profile = v["profile"] ? r.String(v["profile"], Reader::Join(at, "profile")) : "crazyflie2";
+  spec.params = LoadProfile(profile, r.file());
+  if (v["params"]) ApplyYaml(r.file(), v["params"], Crazyflie2Schema(), &spec.params, "");
+
+  const std::string controller = v["controller"] ? r.String(v["controller"], Reader::Join(at, "controller")) : "crazys";
+  if (controller == "crazys") {
+    spec.controller = ControllerKind::kCrazyS;
+    const std::string gains = v["gains"] ? r.String(v["gains"], Reader::Join(at, "gains")) : "crazys";
+    spec.crazys = LoadCrazySGains(gains, r.file());
+    if (v["controller_params"]) ApplyYaml(r.file(), v["controller_params"], CrazySGainsSchema(), &spec.crazys, "");
+  } else if (controller == "motor_speeds") {
+    spec.controller = ControllerKind::kMotorSpeeds;
+    if (v["controller_params"] || v["gains"]) r.Fail(v, at, "the motor_speeds controller has no gains");
+  } else {
+    r.Fail(v["controller"], Reader::Join(at, "controller"), "unknown controller '" + controller + "' (crazys, motor_speeds)");
+  }
+
+  const std::string estimator = v["estimator"] ? r.String(v["estimator"], Reader::Join(at, "estimator")) : "none";
+  if (estimator == "none") {
+    spec.estimator = EstimatorKind::kNone;
+    if (v["estimator_params"]) r.Fail(v["estimator_params"], Reader::Join(at, "estimator_params"), "no estimator is selected");
+  } else if (estimator == "complementary") {
+    spec.estimator = EstimatorKind::kComplementary;
+    spec.filter = LoadFilterParams("complementary", r.file());
+    if (v["estimator_params"]) ApplyYaml(r.file(), v["estimator_params"], ComplementaryFilterSchema(), &spec.filter, "");
+  } else {
+    r.Fail(v["estimator"], Reader::Join(at, "estimator"), "unknown estimator '" + estimator + "' (none, complementary)");
+  }
+
+  if (v["setpoints"]) out->actions = ReadActions(r, v["setpoints"], Reader::Join(at, "setpoints"));
+  if (v["disturbances"]) out->disturbances = ReadDisturbances(r, v["disturbances"], Reader::Join(at, "disturbances"));
+  if (v["motor_speeds"]) {
+    if (spec.controller != ControllerKind::kMotorSpeeds) {
+      r.Fail(v["motor_speeds"], Reader::Join(at, "motor_speeds"), "motor_speeds needs 'controller: motor_speeds'");
+    }
+    out->motor_speeds = ReadMotorSpeeds(r, v["motor_speeds"], Reader::Join(at, "motor_speeds"), spec.params.max_rotor_speed_radps);
+  }
+  if (spec.controller == ControllerKind::kMotorSpeeds && !out->actions.empty()) {
+    r.Fail(v["setpoints"], Reader::Join(at, "setpoints"), "the motor_speeds controller takes no set-points");
+  }
+  CheckRates(r, v, at, spec, physics_rate_hz);
+}
+
+#define CFSWARM_VEHICLE_KEYS \
+  "profile", "params", "controller", "gains", "controller_params", "estimator", \
+      "estimator_params", "setpoints", "disturbances", "motor_speeds"
+
+void ReadSpawn(const Reader& r, const YAML::Node& node, const std::string& key, Eigen::Vector3d* p,
+               double* yaw) {
+  if (!node.IsSequence() || (node.size() != 3 && node.size() != 4)) {
+    r.Fail(node, key, "expected [x, y, z] or [x, y, z, yaw] (m, rad)");
+  }
+  *p = {r.Number(node[0], key), r.Number(node[1], key), r.Number(node[2], key)};
+  *yaw = node.size() == 4 ? r.Number(node[3], key) : 0.0;
+}
+
+FormationSpec ReadFormation(const Reader& r, const YAML::Node& f, const std::string& at) {
+  r.Keys(f, at, {"type", "count", "columns", "spacing", "radius", "origin", "yaw"});
+  FormationSpec spec;
+  const std::string type = f["type"] ? r.String(f["type"], Reader::Join(at, "type")) : "grid";
+  if (type == "grid") spec.type = FormationSpec::Type::kGrid;
+  else if (type == "line") spec.type = FormationSpec::Type::kLine;
+  else if (type == "circle") spec.type = FormationSpec::Type::kCircle;
+  else r.Fail(f["type"], Reader::Join(at, "type"), "unknown formation '" + type + "' (grid, line, circle)");
+  if (!f["count"]) r.Fail(f, at, "missing key 'count'");
+  spec.count = r.Integer(f["count"], Reader::Join(at, "count"), 1, 1000000);
+  if (f["columns"]) {
+    if (spec.type != FormationSpec::Type::kGrid) r.Fail(f["columns"], Reader::Join(at, "columns"), "only a grid has columns");
+    spec.columns = r.Integer(f["columns"], Reader::Join(at, "columns"), 1, 1000000);
+  }
+  if (f["spacing"]) spec.spacing_m = r.Number(f["spacing"], Reader::Join(at, "spacing"), 0.0);
+  if (f["radius"]) {
+    if (spec.type != FormationSpec::Type::kCircle) r.Fail(f["radius"], Reader::Join(at, "radius"), "only a circle has a radius");
+    spec.radius_m = r.Number(f["radius"], Reader::Join(at, "radius"), 0.0);
+  }
+  if (spec.count > 1 && spec.spacing_m <= 0 && spec.radius_m <= 0) {
+    r.Fail(f, at, "a formation of more than one vehicle needs a positive 'spacing'" +
+                      std::string(spec.type == FormationSpec::Type::kCircle ? " or 'radius'" : ""));
+  }
+  if (f["origin"]) spec.origin_W = r.Vector3(f["origin"], Reader::Join(at, "origin"));
+  if (f["yaw"]) spec.yaw_rad = r.Number(f["yaw"], Reader::Join(at, "yaw"));
+  return spec;
+}
+
+}  // namespace
+
+VehicleSpec Instantiate(const VehicleTemplate& vehicle, const std::string& id,
+                        const Eigen::Vector3d& spawn_p_W, double spawn_yaw_rad, double delay_s,
+                        int physics_rate_hz) {
+  Clock clock{physics_rate_hz, 0};
+  VehicleSpec spec = vehicle.spec;
+  spec.id = id;
+  spec.spawn_p_W = spawn_p_W;
+  spec.spawn_yaw_rad = spawn_yaw_rad;
+  spec.actions.clear();
+  for (const ActionSpec& a : vehicle.actions) {
+    ScheduledAction action;
+    action.kind = a.kind;
+    action.tick = clock.TickAt(a.t_s + delay_s);
+    action.p_W = a.p;
+    if (a.relative) action.p_W.head<2>() += spawn_p_W.head<2>();
+    action.yaw_rad = a.yaw_rad;
+    action.land_speed_mps = a.land_speed_mps;
+    spec.actions.push_back(action);
+  }
+  spec.disturbances.clear();
+  for (const DisturbanceSpec& d : vehicle.disturbances) {
+    const Tick start = clock.TickAt(d.t_s + delay_s);
+    spec.disturbances.push_back({start, start + clock.TickAt(d.duration_s), d.f_W, d.tau_B});
+  }
+  spec.motor_speeds.clear();
+  for (const MotorSpeedsSpec& m : vehicle.motor_speeds) {
+    spec.motor_speeds.push_back({clock.TickAt(m.t_s + delay_s), m.omega});
+  }
+  return spec;
+}
+
+std::vector<VehicleSpec> ExpandGroup(const VehicleGroup& group, int physics_rate_hz) {
+  const std::vector<Eigen::Vector3d> points = MakeFormation(group.formation);
+  std::vector<VehicleSpec> specs;
+  specs.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    specs.push_back(Instantiate(group.vehicle, group.id_prefix + std::to_string(group.first_index + i),
+                                points[i], group.formation.yaw_rad, group.stagger_s * i,
+                                physics_rate_hz));
+  }
+  return specs;
+}
+
+Scenario LoadScenario(const std::string& path) {
+  const YAML::Node root = LoadYamlFile(path);
+  Reader r(path);
+  if (!root.IsMap()) FailFile(path, "expected a scenario (a map with 'vehicles' or 'swarms')");
+  r.Keys(root, "", {"duration", "seed", "physics_rate", "world", "crash", "log", "vehicles", "swarms"});
+  Scenario scenario;
+  scenario.file = path;
+  SwarmConfig& config = scenario.swarm;
+  if (root["duration"]) scenario.duration_s = r.Number(root["duration"], "duration", 0.0, 1e7);
+  if (root["seed"]) config.seed = static_cast<std::uint64_t>(r.Number(root["seed"], "seed", 0, 9.0e15));
+  if (root["physics_rate"]) config.physics_rate_hz = r.Integer(root["physics_rate"], "physics_rate", 1, 100000);
+
+  if (const YAML::Node w = root["world"]) {
+    r.Keys(w, "world", {"gravity", "ground", "wind"});
+    if (w["gravity"]) config.world.physics.gravity_W = r.Vector3(w["gravity"], "world.gravity");
+    if (w["ground"]) config.world.physics.ground = r.Bool(w["ground"], "world.ground");
+    if (w["wind"]) config.world.wind_W = r.Vector3(w["wind"], "world.wind");
+  }
+  if (const YAML::Node c = root["crash"]) {
+    r.Keys(c, "crash", {"policy", "ground_speed"});
+    if (c["policy"]) {
+      const std::string policy = r.String(c["policy"], "crash.policy");
+      if (policy == "motors_off") config.crash.motors_off = true;
+      else if (policy == "keep_flying") config.crash.motors_off = false;
+      else r.Fail(c["policy"], "crash.policy", "unknown policy '" + policy + "' (keep_flying, motors_off)");
+    }
+    if (c["ground_speed"]) config.crash.ground_speed_mps = r.Number(c["ground_speed"], "crash.ground_speed", 0.0);
+  }
+  if (const YAML::Node l = root["log"]) {
+    r.Keys(l, "log", {"rate", "vehicles"});
+    if (l["rate"]) scenario.log.rate_hz = r.Number(l["rate"], "log.rate", 1e-6, 1e6);
+    if (l["vehicles"]) {
+      for (std::size_t i = 0; i < r.Sequence(l["vehicles"], "log.vehicles").size(); ++i) {
+        scenario.log.vehicles.push_back(r.String(l["vehicles"][i], "log.vehicles"));
+      }
+    }
+  }
+
+  const int rate = config.physics_rate_hz;
+  if (const YAML::Node list = root["vehicles"]) {
+    for (std::size_t i = 0; i < r.Sequence(list, "vehicles").size(); ++i) {
+      const YAML::Node& v = list[i];
+      const std::string at = Reader::Index("vehicles", i);
+      r.Keys(v, at, {"id", "spawn", CFSWARM_VEHICLE_KEYS});
+      if (!v["id"]) r.Fail(v, at, "missing key 'id'");
+      VehicleTemplate vehicle;
+      ReadVehicleBody(r, v, at, rate, &vehicle);
+      Eigen::Vector3d spawn = Eigen::Vector3d(0, 0, vehicle.spec.params.body_size_m.z() / 2);
+      double yaw = 0;
+      if (v["spawn"]) ReadSpawn(r, v["spawn"], Reader::Join(at, "spawn"), &spawn, &yaw);
+      config.vehicles.push_back(Instantiate(vehicle, r.String(v["id"], Reader::Join(at, "id")), spawn, yaw, 0.0, rate));
+    }
+  }
+  if (const YAML::Node list = root["swarms"]) {
+    for (std::size_t i = 0; i < r.Sequence(list, "swarms").size(); ++i) {
+      const YAML::Node& s = list[i];
+      const std::string at = Reader::Index("swarms", i);
+      r.Keys(s, at, {"id_prefix", "first_index", "formation", "stagger", "template"});
+      VehicleGroup group;
+      if (s["id_prefix"]) group.id_prefix = r.String(s["id_prefix"], Reader::Join(at, "id_prefix"));
+      if (s["first_index"]) group.first_index = r.Integer(s["first_index"], Reader::Join(at, "first_index"), 0, 1000000000);
+      if (!s["formation"]) r.Fail(s, at, "missing key 'formation'");
+      group.formation = ReadFormation(r, s["formation"], Reader::Join(at, "formation"));
+      if (s["stagger"]) group.stagger_s = r.Number(s["stagger"], Reader::Join(at, "stagger"), 0.0);
+      const YAML::Node t = s["template"] ? s["template"] : YAML::Node(YAML::NodeType::Map);
+      r.Keys(t, Reader::Join(at, "template"), {CFSWARM_VEHICLE_KEYS});
+      ReadVehicleBody(r, t, Reader::Join(at, "template"), rate, &group.vehicle);
+      // Bodies must not overlap at spawn: neighbours at least a body diagonal apart.
+      const Eigen::Vector3d size = group.vehicle.spec.params.body_size_m;
+      const double min_gap = std::hypot(size.x(), size.y());
+      if (MinSpacing(group.formation) < min_gap) {
+        r.Fail(s["formation"], Reader::Join(at, "formation"),
+               "neighbours would be " + FormatNumber(MinSpacing(group.formation)) +
+                   " m apart: bodies overlap (need at least " + FormatNumber(min_gap) + " m)");
+      }
+      if (!s["formation"]["origin"]) group.formation.origin_W.z() = size.z() / 2;
+      for (VehicleSpec& spec : ExpandGroup(group, rate)) config.vehicles.push_back(std::move(spec));
+      scenario.groups.push_back(std::move(group));
+    }
+  }
+  if (config.vehicles.empty()) FailFile(path, "the scenario has no vehicles (give 'vehicles' or 'swarms')");
+  std::set<std::string> ids;
+  for (const VehicleSpec& spec : config.vehicles) {
+    if (!ids.insert(spec.id).second) FailFile(path, "two vehicles have the id '" + spec.id + "'");
+  }
+  for (const std::string& id : scenario.log.vehicles) {
+    if (!ids.count(id)) FailFile(path, "log.vehicles names an unknown vehicle '" + id + "'");
+  }
+  return scenario;
+}
+
+}  // namespace cfswarm

@@ -1,0 +1,74 @@
+// Scenario files: the world, the vehicles (explicit, or generated from a template and a
+// formation), their scripted set-points, disturbances and the run's defaults. The format is
+// documented in README.md; every error names the file, the line and the key.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "swarm/formation.h"
+#include "swarm/swarm.h"
+
+namespace cfswarm {
+
+// A set-point entry as written, in seconds; `relative` entries are offsets in x and y from the
+// vehicle's spawn point (z stays absolute).
+struct ActionSpec {
+  ScheduledAction::Kind kind = ScheduledAction::Kind::kGoTo;
+  double t_s = 0;
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  bool relative = false;
+  double yaw_rad = 0;
+  double land_speed_mps = 0.3;
+};
+
+struct DisturbanceSpec {
+  double t_s = 0;
+  double duration_s = 0;
+  Eigen::Vector3d f_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tau_B = Eigen::Vector3d::Zero();
+};
+
+struct MotorSpeedsSpec {
+  double t_s = 0;
+  RotorSpeeds omega{};
+};
+
+// A vehicle as the file describes it, before times become ticks.
+struct VehicleTemplate {
+  VehicleSpec spec;  // id, params, controller, estimator, spawn (unused for templates)
+  std::vector<ActionSpec> actions;
+  std::vector<DisturbanceSpec> disturbances;
+  std::vector<MotorSpeedsSpec> motor_speeds;
+};
+
+struct VehicleGroup {
+  std::string id_prefix = "cf";
+  int first_index = 1;         // ids are id_prefix + (first_index + i)
+  VehicleTemplate vehicle;
+  FormationSpec formation;
+  double stagger_s = 0;        // vehicle i's schedule is delayed by i * stagger_s
+};
+
+struct LogOptions {
+  double rate_hz = 100;               // rows per vehicle per simulated second
+  std::vector<std::string> vehicles;  // empty: all
+};
+
+struct Scenario {
+  std::string file;
+  double duration_s = 10;
+  SwarmConfig swarm;  // vehicles fully expanded, times in ticks
+  std::vector<VehicleGroup> groups;
+  LogOptions log;
+};
+
+Scenario LoadScenario(const std::string& path);
+
+// The specs of a group's vehicles at the physics rate (the benchmark re-expands with other counts).
+std::vector<VehicleSpec> ExpandGroup(const VehicleGroup& group, int physics_rate_hz);
+VehicleSpec Instantiate(const VehicleTemplate& vehicle, const std::string& id,
+                        const Eigen::Vector3d& spawn_p_W, double spawn_yaw_rad, double delay_s,
+                        int physics_rate_hz);
+
+}  // namespace cfswarm

@@ -1,0 +1,187 @@
+#include "swarm/swarm.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace cfswarm {
+namespace {
+
+using SteadyClock = std::chrono::steady_clock;
+double Seconds(SteadyClock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+bool Finite(const BodyState& s) {
+  return s.p_W.allFinite() && s.v_W.allFinite() && s.w_B.allFinite() &&
+         s.q_WB.coeffs().allFinite();
+}
+
+}  // namespace
+
+bool NaturalLess(const std::string& a, const std::string& b) {
+  std::size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    const bool da = std::isdigit(static_cast<unsigned char>(a[i]));
+    const bool db = std::isdigit(static_cast<unsigned char>(b[j]));
+    if (da && db) {
+      std::size_t ie = i, je = j;
+      while (ie < a.size() && std::isdigit(static_cast<unsigned char>(a[ie]))) ++ie;
+      while (je < b.size() && std::isdigit(static_cast<unsigned char>(b[je]))) ++je;
+      // Compare digit runs by value: strip leading zeros, then by length, then lexically.
+      std::size_t is = i, js = j;
+      while (is + 1 < ie && a[is] == '0') ++is;
+      while (js + 1 < je && b[js] == '0') ++js;
+      if (ie - is != je - js) return ie - is < je - js;
+      const int c = a.compare(is, ie - is, b, js, je - js);
+      if (c != 0) return c < 0;
+      if (ie - i != je - j) return ie - i < je - j;
+      i = ie;
+      j = je;
+    } else {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i;
+      ++j;
+    }
+  }
+  return a.size() - i < b.size() - j;
+}
+
+Swarm::Swarm(SwarmConfig config, int num_threads)
+    : config_(std::move(config)), pool_(num_threads) {
+  clock_.rate_hz = config_.physics_rate_hz;
+  clock_.tick = 0;
+  auto& specs = config_.vehicles;
+  std::sort(specs.begin(), specs.end(),
+            [](const VehicleSpec& a, const VehicleSpec& b) { return NaturalLess(a.id, b.id); });
+  for (std::size_t i = 1; i < specs.size(); ++i) {
+    if (specs[i].id == specs[i - 1].id) {
+      throw std::invalid_argument("two vehicles have the id '" + specs[i].id + "'");
+    }
+  }
+  world_ = std::make_unique<BulletWorld>(config_.world.physics, clock_.dt_s());
+  const std::size_t n = specs.size();
+  vehicles_.reserve(n);
+  for (auto& b : truth_) b.resize(n);
+  for (auto& b : omega_) b.assign(n, RotorSpeeds{0, 0, 0, 0});
+  non_finite_.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const VehicleSpec& spec = specs[i];
+    vehicles_.push_back(std::make_unique<Vehicle>(spec, config_.physics_rate_hz, config_.seed,
+                                                  config_.world.physics.gravity_W));
+    BodySpec body = vehicles_.back()->body_spec();
+    body.p_W = spec.spawn_p_W;
+    body.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(spec.spawn_yaw_rad, Eigen::Vector3d::UnitZ()));
+    const int index = world_->AddBody(body);
+    truth_[0][i] = world_->State(index);
+  }
+  num_chunks_ = static_cast<int>((n + chunk_size_ - 1) / chunk_size_);
+  stack_cpu_s_.assign(pool_.size(), 0.0);
+}
+
+Swarm::~Swarm() = default;
+
+int Swarm::IndexOf(const std::string& id) const {
+  for (int i = 0; i < size(); ++i) {
+    if (vehicles_[i]->id() == id) return i;
+  }
+  return -1;
+}
+
+void Swarm::PhysicsStage(Tick tick, int cur, int nxt) {
+  const auto start = SteadyClock::now();
+  const int n = size();
+  const std::vector<BodyState>& truth = truth_[cur];
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d f_W, tau_W;
+    vehicles_[i]->PhysicsWrench(truth[i], tick, omega_[cur][i], config_.world.wind_W, &f_W, &tau_W);
+    world_->SetWrench(i, f_W, tau_W);
+  }
+  world_->Step();
+  std::vector<BodyState>& next = truth_[nxt];
+  for (int i = 0; i < n; ++i) {
+    next[i] = world_->State(i);
+    non_finite_[i] = Finite(next[i]) ? 0 : 1;
+  }
+  times_.physics_cpu_s += Seconds(SteadyClock::now() - start);
+}
+
+void Swarm::VehicleStage(Tick tick, int cur, int nxt, int thread) {
+  const auto start = SteadyClock::now();
+  const std::vector<BodyState>& truth = truth_[cur];
+  for (;;) {
+    const int chunk = next_chunk_.fetch_add(1, std::memory_order_relaxed);
+    if (chunk >= num_chunks_) break;
+    const int begin = chunk * chunk_size_;
+    const int end = std::min(size(), begin + chunk_size_);
+    // Stage by stage over the chunk: no stage reads another vehicle, so order is immaterial.
+    for (int i = begin; i < end; ++i) vehicles_[i]->Sense(truth[i], tick);
+    for (int i = begin; i < end; ++i) vehicles_[i]->Estimate(tick);
+    for (int i = begin; i < end; ++i) vehicles_[i]->UpdateSetpoint(tick);
+    for (int i = begin; i < end; ++i) vehicles_[i]->Control(tick);
+    for (int i = begin; i < end; ++i) vehicles_[i]->SpinRotors(omega_[cur][i], &omega_[nxt][i]);
+  }
+  stack_cpu_s_[thread] += Seconds(SteadyClock::now() - start);
+}
+
+void Swarm::ContactStage() {
+  new_contacts_.clear();
+  touching_next_.clear();
+  for (const ContactPair& pair : world_->contacts()) {
+    touching_next_.emplace_back(pair.body_a, pair.body_b);
+    // Both lists are sorted: a pair not touching after the previous step is a new contact.
+    if (std::binary_search(touching_.begin(), touching_.end(),
+                           std::make_pair(pair.body_a, pair.body_b))) {
+      continue;
+    }
+    ContactEvent event{clock_.tick + 1, pair.body_a, pair.body_b, pair.impulse_Ns, pair.p_W, false};
+    if (pair.body_a == ContactPair::kGround) {
+      const double mass = vehicles_[pair.body_b]->params().mass_kg;
+      event.crash = pair.impulse_Ns / mass > config_.crash.ground_speed_mps;
+    } else {
+      event.crash = true;
+    }
+    if (event.crash) {
+      ++crash_count_;
+      for (int v : {pair.body_a, pair.body_b}) {
+        if (v >= 0) vehicles_[v]->SetCrashed(config_.crash.motors_off);
+      }
+    }
+    ++contact_count_;
+    new_contacts_.push_back(event);
+  }
+  std::swap(touching_, touching_next_);
+}
+
+void Swarm::Step() {
+  const auto start = SteadyClock::now();
+  const Tick tick = clock_.tick;
+  const int cur = Parity();
+  const int nxt = cur ^ 1;
+  next_chunk_.store(0, std::memory_order_relaxed);
+  // Thread 0 runs the physics step, then joins the others on the vehicle stacks.
+  auto work = [&](int thread) {
+    if (thread == 0) PhysicsStage(tick, cur, nxt);
+    VehicleStage(tick, cur, nxt, thread);
+  };
+  pool_.Run(work);
+
+  const auto serial_start = SteadyClock::now();
+  ContactStage();
+  for (int i = 0; i < size(); ++i) {
+    if (non_finite_[i] && vehicles_[i]->status() != VehicleStatus::kNonFinite) {
+      vehicles_[i]->SetNonFinite();
+      if (health_message_.empty()) {
+        health_message_ = "vehicle '" + vehicles_[i]->id() + "' has a non-finite state at t = " +
+                          std::to_string(static_cast<double>(tick + 1) / clock_.rate_hz) + " s";
+      }
+    }
+  }
+  ++clock_.tick;
+  const auto end = SteadyClock::now();
+  times_.serial_s += Seconds(end - serial_start);
+  times_.wall_s += Seconds(end - start);
+  times_.stack_cpu_s = 0;
+  for (double s : stack_cpu_s_) times_.stack_cpu_s += s;
+}
+
+}  // namespace cfswarm

@@ -1,0 +1,117 @@
+// Many Crazyflies in one Bullet world, stepped tick by tick by one pipeline:
+//   sensors -> estimator -> set-point -> controller -> rotors  (per vehicle, in parallel)
+//   rotor forces -> physics step -> health                     (Bullet, serial)
+// Both halves of tick k read only the state at the start of tick k and write only tick k+1's
+// buffers, so they run at the same time on different threads and the result is bit-identical
+// whatever the thread count (see ARCHITECTURE.md).
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "engine/bullet_world.h"
+#include "engine/clock.h"
+#include "swarm/thread_pool.h"
+#include "vehicles/vehicle.h"
+#include "worlds/world_spec.h"
+
+namespace cfswarm {
+
+struct CrashPolicy {
+  // What a crash does: keep flying, or stop the motors for good.
+  bool motors_off = false;
+  // A ground contact is a crash when the impact changes the vehicle's speed by more than this.
+  double ground_speed_mps = 1.0;
+};
+
+struct SwarmConfig {
+  int physics_rate_hz = 1000;
+  std::uint64_t seed = 1;
+  WorldSpec world;
+  CrashPolicy crash;
+  std::vector<VehicleSpec> vehicles;
+};
+
+// A pair of bodies that started touching during the last step.
+struct ContactEvent {
+  Tick tick = 0;          // the tick at the end of the step
+  int vehicle_a = 0;      // vehicle index, or ContactPair::kGround
+  int vehicle_b = 0;
+  double impulse_Ns = 0;  // normal impulse of the first step of contact
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  bool crash = false;
+};
+
+// Accumulated time of the tick's parts, for the benchmark.
+struct StageTimes {
+  double stack_cpu_s = 0;    // vehicle stacks, summed over threads
+  double physics_cpu_s = 0;  // rotor forces, Bullet step, state read-back
+  double serial_s = 0;       // contacts, crash policy, health, after the parallel part
+  double wall_s = 0;         // whole ticks
+};
+
+class Swarm {
+ public:
+  // Vehicles are ordered by id (natural order: cf2 before cf10), whatever the order given,
+  // so a scenario's listing order never changes a result. Throws std::invalid_argument on
+  // duplicate ids or bad parameters.
+  Swarm(SwarmConfig config, int num_threads);
+  ~Swarm();
+
+  void Step();
+
+  const Clock& clock() const { return clock_; }
+  int size() const { return static_cast<int>(vehicles_.size()); }
+  int threads() const { return pool_.size(); }
+  const Vehicle& vehicle(int i) const { return *vehicles_[i]; }
+  int IndexOf(const std::string& id) const;  // -1 when unknown
+  // The true state and rotor speeds at the current tick.
+  const BodyState& state(int i) const { return truth_[Parity()][i]; }
+  const RotorSpeeds& rotor_speeds(int i) const { return omega_[Parity()][i]; }
+  std::span<const ContactEvent> new_contacts() const { return new_contacts_; }
+  std::int64_t contact_count() const { return contact_count_; }
+  std::int64_t crash_count() const { return crash_count_; }
+  // False once any vehicle's state is NaN or infinite; the message names it and the tick.
+  bool healthy() const { return health_message_.empty(); }
+  const std::string& health_message() const { return health_message_; }
+  const StageTimes& times() const { return times_; }
+  const SwarmConfig& config() const { return config_; }
+
+ private:
+  int Parity() const { return static_cast<int>(clock_.tick & 1); }
+  void PhysicsStage(Tick tick, int cur, int nxt);
+  void VehicleStage(Tick tick, int cur, int nxt, int thread);
+  void ContactStage();
+
+  SwarmConfig config_;
+  Clock clock_;
+  std::unique_ptr<BulletWorld> world_;
+  std::vector<std::unique_ptr<Vehicle>> vehicles_;
+  // Double buffers indexed by tick parity: [k & 1] is read during tick k, [(k + 1) & 1] written.
+  std::array<std::vector<BodyState>, 2> truth_;
+  std::array<std::vector<RotorSpeeds>, 2> omega_;
+  std::vector<std::uint8_t> non_finite_;  // written by the physics stage
+
+  ThreadPool pool_;
+  int chunk_size_ = 32;
+  int num_chunks_ = 0;
+  std::atomic<int> next_chunk_{0};
+  std::vector<double> stack_cpu_s_;  // per thread
+
+  std::vector<std::pair<int, int>> touching_;  // pairs in contact after the previous step
+  std::vector<std::pair<int, int>> touching_next_;
+  std::vector<ContactEvent> new_contacts_;
+  std::int64_t contact_count_ = 0;
+  std::int64_t crash_count_ = 0;
+  std::string health_message_;
+  StageTimes times_;
+};
+
+// "cf2" < "cf10": digit runs compare as numbers.
+bool NaturalLess(const std::string& a, const std::string& b);
+
+}  // namespace cfswarm

@@ -1,0 +1,19 @@
+# One doctest executable per layer; every TEST_CASE becomes its own ctest test.
+include(${doctest_DIR}/doctest.cmake)
+
+function(cfswarm_test_suite name)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*_test.cc)
+  add_executable(tests_${name} ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cc ${sources})
+  target_link_libraries(tests_${name} PRIVATE ${ARGN} doctest::doctest)
+  target_compile_options(tests_${name} PRIVATE ${CFSWARM_WARNINGS})
+  target_compile_definitions(tests_${name} PRIVATE CFSWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             CFSWARM_BINARY="$<TARGET_FILE:cfswarm>")
+  add_dependencies(tests_${name} cfswarm)
+  doctest_discover_tests(tests_${name} TEST_PREFIX "${name}/"
+                         PROPERTIES ENVIRONMENT "CFSWARM_DATA_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+cfswarm_test_suite(engine cfswarm_engine)
+cfswarm_test_suite(vehicles cfswarm_io)
+cfswarm_test_suite(swarm cfswarm_io)
+cfswarm_test_suite(io cfswarm_io)

@@ -1,0 +1,49 @@
+// The RotorS motor model (reference section 3): per rotor, thrust C_T w^2 along body +z at the hub,
+// rotor drag and rolling moment against the air velocity in the rotor plane, yaw reaction torque,
+// and a first-order lag from the commanded to the actual rotor speed.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <array>
+
+#include "vehicles/crazyflie2_params.h"
+
+namespace cfswarm {
+
+using RotorSpeeds = std::array<double, 4>;  // rad/s, rotor order of RotorLayout
+
+// The total rotor wrench about the centre of gravity, body frame.
+struct Wrench {
+  Eigen::Vector3d f_B = Eigen::Vector3d::Zero();    // N
+  Eigen::Vector3d tau_B = Eigen::Vector3d::Zero();  // N m
+};
+
+class RotorModel {
+ public:
+  RotorModel(const Crazyflie2Params& params, double dt_s);
+
+  // Forces from the current rotor speeds; v_air_B is the CoG velocity relative to the air and w_B
+  // the body rate, both in the body frame (so each hub's air velocity is v_air_B + w_B x p_B).
+  Wrench Forces(const RotorSpeeds& omega, const Eigen::Vector3d& v_air_B,
+                const Eigen::Vector3d& w_B) const;
+
+  // One lag step: omega <- alpha omega + (1 - alpha) u, alpha by the direction of the change.
+  // The command is clamped to [0, max rotor speed].
+  void Lag(const RotorSpeeds& command, RotorSpeeds* omega) const;
+
+  double alpha_up() const { return alpha_up_; }
+  double alpha_down() const { return alpha_down_; }
+  const RotorLayout& layout() const { return layout_; }
+
+ private:
+  RotorLayout layout_;
+  double thrust_constant_;
+  double moment_constant_m_;
+  double drag_coefficient_;
+  double rolling_moment_coefficient_;
+  double max_speed_radps_;
+  double alpha_up_;
+  double alpha_down_;
+};
+
+}  // namespace cfswarm

@@ -1,0 +1,149 @@
+#include "vehicles/vehicle.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "engine/random.h"
+#include "engine/rotation.h"
+
+namespace cfswarm {
+
+const char* ToString(SetpointKind kind) {
+  switch (kind) {
+    case SetpointKind::kIdle: return "idle";
+    case SetpointKind::kPosition: return "position";
+  }
+  return "?";
+}
+
+const char* ToString(VehicleStatus status) {
+  switch (status) {
+    case VehicleStatus::kOk: return "ok";
+    case VehicleStatus::kCrashed: return "crashed";
+    case VehicleStatus::kNonFinite: return "non_finite";
+  }
+  return "?";
+}
+
+namespace {
+
+std::unique_ptr<Controller> MakeController(const VehicleSpec& spec, int physics_rate_hz) {
+  switch (spec.controller) {
+    case ControllerKind::kCrazyS:
+      return std::make_unique<CrazySController>(spec.crazys, physics_rate_hz);
+    case ControllerKind::kMotorSpeeds:
+      return std::make_unique<MotorSpeedsController>(spec.motor_speeds);
+  }
+  throw std::invalid_argument("unknown controller");
+}
+
+}  // namespace
+
+Vehicle::Vehicle(const VehicleSpec& spec, int physics_rate_hz, std::uint64_t run_seed,
+                 const Eigen::Vector3d& gravity_W)
+    : id_(spec.id),
+      params_(spec.params),
+      dt_s_(1.0 / physics_rate_hz),
+      gravity_W_(gravity_W),
+      rotors_(spec.params, dt_s_),
+      imu_(spec.params.imu,
+           1.0 / spec.params.imu.rate_hz,
+           StreamSeed(run_seed, HashId(spec.id), static_cast<std::uint64_t>(Stream::kImuGyro)),
+           StreamSeed(run_seed, HashId(spec.id), static_cast<std::uint64_t>(Stream::kImuAccel))),
+      imu_divisor_(Schedule::Divisor("imu", spec.params.imu.rate_hz, physics_rate_hz)),
+      odometry_(spec.params.odometry, dt_s_,
+                StreamSeed(run_seed, HashId(spec.id), static_cast<std::uint64_t>(Stream::kOdometry))),
+      controller_(MakeController(spec, physics_rate_hz)),
+      schedule_(spec.actions, LandingParams{spec.spawn_p_W.z(), 0.03}),
+      disturbances_(spec.disturbances) {
+  if (spec.estimator == EstimatorKind::kComplementary) {
+    filter_.emplace(spec.filter);
+    filter_divisor_ = Schedule::Divisor("estimator", spec.filter.rate_hz, physics_rate_hz);
+    filter_dt_s_ = 1.0 / spec.filter.rate_hz;
+    calibrate_gyro_ = spec.filter.calibrate_gyro;
+    calibration_ticks_ = static_cast<Tick>(std::llround(spec.filter.calibration_s * physics_rate_hz));
+  }
+  for (const auto& action : spec.actions) {
+    if (action.kind == ScheduledAction::Kind::kGoTo && !controller_->Accepts(SetpointKind::kPosition)) {
+      throw std::invalid_argument("vehicle '" + id_ + "': its controller does not take position set-points");
+    }
+  }
+  estimate_.p_W = spec.spawn_p_W;
+  estimate_.q_WB = FromEulerZyx(0, 0, spec.spawn_yaw_rad);
+  estimate_.rpy = {0, 0, spec.spawn_yaw_rad};
+  if (filter_) filter_->Reset(estimate_.q_WB);
+}
+
+BodySpec Vehicle::body_spec() const {
+  BodySpec body;
+  body.mass_kg = params_.mass_kg;
+  body.inertia_kgm2 = params_.inertia_kgm2;
+  body.box_size_m = params_.body_size_m;
+  return body;
+}
+
+void Vehicle::Sense(const BodyState& truth, Tick tick) {
+  if (tick % imu_divisor_ == 0) {
+    // The acceleration of the last step, contacts included: at rest on the ground the IMU reads +g.
+    const Eigen::Vector3d a_W = (truth.v_W - v_prev_W_) / dt_s_;
+    const Eigen::Vector3d specific_force_W = a_W - gravity_W_;
+    imu_sample_ = imu_.Sample(truth.w_B, truth.q_WB.conjugate() * specific_force_W);
+    // Gyro bias calibration on the ground: the mean of the first samples, before take-off.
+    if (calibrate_gyro_ && gyro_samples_ < calibration_ticks_ / imu_divisor_ &&
+        setpoint_.kind == SetpointKind::kIdle) {
+      gyro_sum_ += imu_sample_.gyro_B;
+      ++gyro_samples_;
+      gyro_bias_estimate_ = gyro_sum_ / static_cast<double>(gyro_samples_);
+    }
+  }
+  v_prev_W_ = truth.v_W;
+  odometry_sample_ = odometry_.Measure(truth);
+}
+
+void Vehicle::Estimate(Tick tick) {
+  const BodyState& odo = odometry_sample_;
+  estimate_.p_W = odo.p_W;
+  estimate_.v_W = odo.v_W;
+  if (!filter_) {
+    estimate_.q_WB = odo.q_WB;
+    estimate_.w_B = odo.w_B;
+  } else {
+    const Eigen::Vector3d gyro = imu_sample_.gyro_B - gyro_bias_estimate_;
+    if (tick % filter_divisor_ == 0) filter_->Update(gyro, imu_sample_.accel_B, filter_dt_s_);
+    estimate_.q_WB = filter_->q_WB();
+    estimate_.w_B = gyro;
+  }
+  estimate_.rpy = EulerZyx(estimate_.q_WB);
+}
+
+void Vehicle::UpdateSetpoint(Tick tick) { setpoint_ = schedule_.Update(tick, dt_s_, estimate_); }
+
+void Vehicle::Control(Tick tick) {
+  command_ = controller_->Update(setpoint_, estimate_, tick);
+  if (motors_off_) command_ = {0.0, 0.0, 0.0, 0.0};
+}
+
+void Vehicle::SpinRotors(const RotorSpeeds& omega, RotorSpeeds* omega_next) const {
+  *omega_next = omega;
+  rotors_.Lag(command_, omega_next);
+}
+
+void Vehicle::PhysicsWrench(const BodyState& truth, Tick tick, const RotorSpeeds& omega,
+                            const Eigen::Vector3d& wind_W, Eigen::Vector3d* f_W,
+                            Eigen::Vector3d* tau_W) const {
+  const Eigen::Vector3d v_air_B = truth.q_WB.conjugate() * (truth.v_W - wind_W);
+  const Wrench rotor = rotors_.Forces(omega, v_air_B, truth.w_B);
+  Eigen::Vector3d f_B = rotor.f_B;
+  Eigen::Vector3d tau_B = rotor.tau_B;
+  Eigen::Vector3d f_ext_W = Eigen::Vector3d::Zero();
+  for (const auto& d : disturbances_) {
+    if (tick >= d.start && tick < d.end) {
+      f_ext_W += d.f_W;
+      tau_B += d.tau_B;
+    }
+  }
+  *f_W = truth.q_WB * f_B + f_ext_W;
+  *tau_W = truth.q_WB * tau_B;
+}
+
+}  // namespace cfswarm

@@ -1,0 +1,124 @@
+// One Crazyflie's on-board stack: sensors, estimator, set-point source, controller and rotors.
+// The vehicle never touches Bullet: it reads the true state of the start of a tick and produces
+// rotor speed commands; the swarm turns rotor speeds into forces for the physics step.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/bullet_world.h"
+#include "vehicles/complementary_filter.h"
+#include "vehicles/controller.h"
+#include "vehicles/crazys_controller.h"
+#include "vehicles/imu.h"
+#include "vehicles/motor_speeds_controller.h"
+#include "vehicles/odometry.h"
+#include "vehicles/rotor_model.h"
+#include "vehicles/setpoint_schedule.h"
+
+namespace cfswarm {
+
+enum class ControllerKind : std::uint8_t { kCrazyS, kMotorSpeeds };
+enum class EstimatorKind : std::uint8_t { kNone, kComplementary };
+
+// An external force (world frame) and torque (body frame) over [start, end) ticks.
+struct Disturbance {
+  Tick start = 0;
+  Tick end = 0;
+  Eigen::Vector3d f_W = Eigen::Vector3d::Zero();    // N
+  Eigen::Vector3d tau_B = Eigen::Vector3d::Zero();  // N m
+};
+
+// Everything needed to build one vehicle: plain data, usually from a scenario file.
+struct VehicleSpec {
+  std::string id;
+  Crazyflie2Params params;
+  ControllerKind controller = ControllerKind::kCrazyS;
+  CrazySGains crazys;
+  std::vector<TimedRotorSpeeds> motor_speeds;
+  EstimatorKind estimator = EstimatorKind::kNone;
+  ComplementaryFilterParams filter;
+  Eigen::Vector3d spawn_p_W = Eigen::Vector3d::Zero();  // CoG, m
+  double spawn_yaw_rad = 0.0;
+  std::vector<ScheduledAction> actions;
+  std::vector<Disturbance> disturbances;
+};
+
+enum class VehicleStatus : std::uint8_t { kOk, kCrashed, kNonFinite };
+const char* ToString(VehicleStatus status);
+
+class Vehicle {
+ public:
+  Vehicle(const VehicleSpec& spec, int physics_rate_hz, std::uint64_t run_seed,
+          const Eigen::Vector3d& gravity_W);
+
+  // The stages of the on-board stack for tick k, in pipeline order, from the true state at the
+  // start of the tick. None of them reads another vehicle.
+  void Sense(const BodyState& truth, Tick tick);  // IMU and odometry
+  void Estimate(Tick tick);                       // complementary filter or ideal odometry
+  void UpdateSetpoint(Tick tick);                 // scripted actions
+  void Control(Tick tick);                        // rotor speed commands
+  // The rotor lag: this tick's speeds (read-only: the physics step uses them at the same time)
+  // and the command give the next tick's.
+  void SpinRotors(const RotorSpeeds& omega, RotorSpeeds* omega_next) const;
+
+  // The rotor and disturbance wrench to apply during the physics step of tick k, world frame.
+  void PhysicsWrench(const BodyState& truth, Tick tick, const RotorSpeeds& omega,
+                     const Eigen::Vector3d& wind_W, Eigen::Vector3d* f_W,
+                     Eigen::Vector3d* tau_W) const;
+
+  const std::string& id() const { return id_; }
+  const Crazyflie2Params& params() const { return params_; }
+  BodySpec body_spec() const;
+  const StateEstimate& estimate() const { return estimate_; }
+  const Setpoint& setpoint() const { return setpoint_; }
+  const Controller& controller() const { return *controller_; }
+  const RotorSpeeds& command() const { return command_; }
+  bool has_estimator() const { return filter_.has_value(); }
+  const Imu& imu() const { return imu_; }
+  const ImuSample& imu_sample() const { return imu_sample_; }
+  const Eigen::Vector3d& gyro_bias_estimate() const { return gyro_bias_estimate_; }
+
+  VehicleStatus status() const { return status_; }
+  // A crashed vehicle with motors_off gets zero rotor commands from then on.
+  void SetCrashed(bool motors_off) {
+    status_ = VehicleStatus::kCrashed;
+    motors_off_ = motors_off_ || motors_off;
+  }
+  void SetNonFinite() { status_ = VehicleStatus::kNonFinite; }
+
+ private:
+  std::string id_;
+  Crazyflie2Params params_;
+  double dt_s_;
+  Eigen::Vector3d gravity_W_;
+  RotorModel rotors_;
+  Imu imu_;
+  int imu_divisor_;
+  Odometry odometry_;
+  std::optional<ComplementaryFilter> filter_;
+  int filter_divisor_ = 1;
+  double filter_dt_s_ = 0.0;
+  bool calibrate_gyro_ = false;
+  Tick calibration_ticks_ = 0;
+  std::unique_ptr<Controller> controller_;
+  SetpointSchedule schedule_;
+  std::vector<Disturbance> disturbances_;
+
+  // Per-tick state.
+  Eigen::Vector3d v_prev_W_ = Eigen::Vector3d::Zero();  // for the IMU's acceleration
+  ImuSample imu_sample_;
+  Eigen::Vector3d gyro_sum_ = Eigen::Vector3d::Zero();
+  Tick gyro_samples_ = 0;
+  Eigen::Vector3d gyro_bias_estimate_ = Eigen::Vector3d::Zero();
+  BodyState odometry_sample_;
+  StateEstimate estimate_;
+  Setpoint setpoint_;
+  RotorSpeeds command_{};
+  VehicleStatus status_ = VehicleStatus::kOk;
+  bool motors_off_ = false;
+};
+
+}  // namespace cfswarm
