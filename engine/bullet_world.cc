@@ -17,6 +17,8 @@ Eigen::Vector3d ToEigen(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
 
 // Convex margins eat into small boxes; a Crazyflie is 3 cm tall, so keep the margin at 1 mm.
 constexpr double kCollisionMargin = 0.001;
+// Half the edge of the ground slab, m.
+constexpr double kGroundHalfSize = 1.0e4;
 
 }  // namespace
 
@@ -31,7 +33,6 @@ struct BulletWorld::Impl {
   std::unique_ptr<btRigidBody> ground_body;
   // Shapes are shared between bodies of the same size and mass properties.
   std::vector<std::unique_ptr<btBoxShape>> shapes;
-  std::vector<std::unique_ptr<btDefaultMotionState>> motion_states;
   std::vector<std::unique_ptr<btRigidBody>> bodies;
 
   btBoxShape* ShapeFor(const Eigen::Vector3d& size) {
@@ -58,8 +59,12 @@ BulletWorld::BulletWorld(const WorldConfig& config, double dt_s)
   // A swarm run must not depend on the order the solver happens to visit constraints in.
   impl_->world.getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
   if (config.ground) {
-    impl_->ground_shape = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0);
+    // The ground is a thick static slab with its top face at z = 0, not a btStaticPlaneShape: a
+    // plane's bounding box is infinite, so the broadphase would pair it with every airborne drone
+    // and run the narrowphase for each of them every step.
+    impl_->ground_shape = std::make_unique<btBoxShape>(btVector3(kGroundHalfSize, kGroundHalfSize, 0.5));
     btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, impl_->ground_shape.get());
+    info.m_startWorldTransform.setOrigin(btVector3(0, 0, -0.5));
     info.m_friction = config.ground_friction;
     info.m_restitution = config.ground_restitution;
     impl_->ground_body = std::make_unique<btRigidBody>(info);
@@ -78,9 +83,10 @@ int BulletWorld::AddBody(const BodySpec& spec) {
   btBoxShape* shape = impl_->ShapeFor(spec.box_size_m);
   const btTransform pose(btQuaternion(spec.q_WB.x(), spec.q_WB.y(), spec.q_WB.z(), spec.q_WB.w()),
                          ToBt(spec.p_W));
-  impl_->motion_states.push_back(std::make_unique<btDefaultMotionState>(pose));
-  btRigidBody::btRigidBodyConstructionInfo info(spec.mass_kg, impl_->motion_states.back().get(),
-                                                shape, ToBt(spec.inertia_kgm2));
+  // No motion state: nothing renders, so Bullet need not copy every transform after each step.
+  btRigidBody::btRigidBodyConstructionInfo info(spec.mass_kg, nullptr, shape,
+                                                ToBt(spec.inertia_kgm2));
+  info.m_startWorldTransform = pose;
   info.m_friction = spec.friction;
   info.m_restitution = spec.restitution;
   // Drag is modelled explicitly by the rotors; Bullet adds none.
@@ -153,7 +159,6 @@ void BulletWorld::SetState(int body, const BodyState& state) {
       btQuaternion(state.q_WB.x(), state.q_WB.y(), state.q_WB.z(), state.q_WB.w()),
       ToBt(state.p_W));
   b->setCenterOfMassTransform(pose);
-  if (b->getMotionState()) b->getMotionState()->setWorldTransform(pose);
   b->setLinearVelocity(ToBt(state.v_W));
   b->setAngularVelocity(pose.getBasis() * ToBt(state.w_B));
 }

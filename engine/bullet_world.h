@@ -60,7 +60,7 @@ class BulletWorld {
   void Step();
 
   BodyState State(int body) const;
-  // Places a body (and zeroes its velocity); for tests and resets, not for the tick.
+  // Places a body with the given pose and velocities; for tests and resets, not for the tick.
   void SetState(int body, const BodyState& state);
   const std::vector<ContactPair>& contacts() const { return contacts_; }
   double dt_s() const { return dt_s_; }

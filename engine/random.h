@@ -34,7 +34,7 @@ constexpr std::uint64_t StreamSeed(std::uint64_t run_seed, std::uint64_t vehicle
 // Stream ids: one per consumer of randomness in a vehicle.
 enum class Stream : std::uint64_t { kImuGyro = 1, kImuAccel = 2, kOdometry = 3 };
 
-// xoshiro256++ with a Box-Muller normal sampler. Plain data: copying a stream copies its future.
+// xoshiro256++ with a polar-method normal sampler. Plain data: copying a stream copies its future.
 class Rng {
  public:
   explicit Rng(std::uint64_t seed = 0) {
@@ -59,17 +59,23 @@ class Rng {
   // Uniform in (0, 1]: never 0, so log() below is finite.
   double Uniform() { return (static_cast<double>(NextU64() >> 11) + 1.0) * 0x1.0p-53; }
 
-  // Standard normal N(0, 1). Box-Muller yields two samples per pair of uniforms; the second is kept.
+  // Standard normal N(0, 1), Marsaglia's polar method: two samples per accepted pair of
+  // uniforms, no trigonometry; the second sample is kept for the next call.
   double Normal() {
     if (has_spare_) {
       has_spare_ = false;
       return spare_;
     }
-    const double radius = std::sqrt(-2.0 * std::log(Uniform()));
-    const double angle = 2.0 * M_PI * Uniform();
-    spare_ = radius * std::sin(angle);
+    double u, v, s;
+    do {
+      u = 2.0 * Uniform() - 1.0;
+      v = 2.0 * Uniform() - 1.0;
+      s = u * u + v * v;
+    } while (s >= 1.0 || s == 0.0);
+    const double scale = std::sqrt(-2.0 * std::log(s) / s);
+    spare_ = v * scale;
     has_spare_ = true;
-    return radius * std::cos(angle);
+    return u * scale;
   }
 
  private:

@@ -3,7 +3,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -34,7 +36,11 @@ BenchResult RunCase(const Scenario& scenario, int vehicles, int threads, double 
   SwarmConfig config = scenario.swarm;
   config.vehicles = ExpandGroup(group, config.physics_rate_hz);
   Swarm swarm(std::move(config), threads);
-  const Tick ticks = swarm.clock().TickAt(seconds);
+  swarm.EnableStageTiming(true);
+  // Small swarms run longer, so that every case has at least kMinVehicleSteps to time.
+  constexpr double kMinVehicleSteps = 1e6;
+  const Tick ticks = std::max(swarm.clock().TickAt(seconds),
+                              static_cast<Tick>(std::ceil(kMinVehicleSteps / vehicles)));
   const auto start = std::chrono::steady_clock::now();
   for (Tick k = 0; k < ticks; ++k) swarm.Step();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -81,7 +87,9 @@ int RunBench(const BenchOptions& options) {
     const Scenario scenario = LoadScenario(path);
     if (scenario.groups.empty()) throw InputError(path + ": the benchmark needs a scenario with a 'swarms' entry");
     const int rate = scenario.swarm.physics_rate_hz;
-    std::fprintf(stdout, "cfswarm bench: %s, full stack, %d Hz, %.1f simulated s per case, no logging\n",
+    std::fprintf(stdout,
+                 "cfswarm bench: %s, full stack, %d Hz, %.1f simulated s per case (at least 10^6 "
+                 "vehicle-steps), no logging\n",
                  path.c_str(), rate, options.seconds);
     std::fprintf(stdout, "%9s %7s %8s %8s %10s %14s %9s %9s %9s %9s %11s\n", "vehicles", "threads", "sim_s",
                  "wall_s", "rtf", "veh-steps/s", "us/step", "stack_us", "bullet_us", "rest_us", "KiB/vehicle");

@@ -1,5 +1,6 @@
-# A large swarm: 1,000 Crazyflies in a 40 x 25 grid, 0.5 m apart, full stack (IMU, complementary
-# filter, CrazyS controller). `cfswarm bench` replicates this swarm's template at other sizes.
+# A large swarm: 1,000 Crazyflies in a 40 x 25 grid, 0.5 m apart, released in flight at 1 m and
+# holding their positions, full stack (IMU, complementary filter, CrazyS controller).
+# `cfswarm bench` replicates this swarm's template at other sizes and times the steady flight.
 duration: 30.0
 seed: 1
 physics_rate: 1000
@@ -8,10 +9,10 @@ crash: {policy: motors_off}
 log: {rate: 10}
 swarms:
   - id_prefix: cf
-    formation: {type: grid, count: 1000, columns: 40, spacing: 0.5, origin: [0, 0, 0.015]}
+    formation: {type: grid, count: 1000, columns: 40, spacing: 0.5, origin: [0, 0, 1.0]}
     template:
       profile: crazyflie2
       controller: crazys
       estimator: complementary
       setpoints:
-        - {t: 1.0, rel: [0, 0, 1.0], yaw: 0}
+        - {t: 0.0, rel: [0, 0, 1.0], yaw: 0}

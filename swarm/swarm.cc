@@ -61,6 +61,7 @@ Swarm::Swarm(SwarmConfig config, int num_threads)
   world_ = std::make_unique<BulletWorld>(config_.world.physics, clock_.dt_s());
   const std::size_t n = specs.size();
   vehicles_.reserve(n);
+  physics_.reserve(n);
   for (auto& b : truth_) b.resize(n);
   for (auto& b : omega_) b.assign(n, RotorSpeeds{0, 0, 0, 0});
   non_finite_.assign(n, 0);
@@ -68,6 +69,7 @@ Swarm::Swarm(SwarmConfig config, int num_threads)
     const VehicleSpec& spec = specs[i];
     vehicles_.push_back(std::make_unique<Vehicle>(spec, config_.physics_rate_hz, config_.seed,
                                                   config_.world.physics.gravity_W));
+    physics_.emplace_back(spec, config_.physics_rate_hz);
     BodySpec body = vehicles_.back()->body_spec();
     body.p_W = spec.spawn_p_W;
     body.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(spec.spawn_yaw_rad, Eigen::Vector3d::UnitZ()));
@@ -88,12 +90,12 @@ int Swarm::IndexOf(const std::string& id) const {
 }
 
 void Swarm::PhysicsStage(Tick tick, int cur, int nxt) {
-  const auto start = SteadyClock::now();
+  const auto start = timing_ ? SteadyClock::now() : SteadyClock::time_point();
   const int n = size();
   const std::vector<BodyState>& truth = truth_[cur];
   for (int i = 0; i < n; ++i) {
     Eigen::Vector3d f_W, tau_W;
-    vehicles_[i]->PhysicsWrench(truth[i], tick, omega_[cur][i], config_.world.wind_W, &f_W, &tau_W);
+    physics_[i].BodyWrench(truth[i], tick, omega_[cur][i], config_.world.wind_W, &f_W, &tau_W);
     world_->SetWrench(i, f_W, tau_W);
   }
   world_->Step();
@@ -102,11 +104,11 @@ void Swarm::PhysicsStage(Tick tick, int cur, int nxt) {
     next[i] = world_->State(i);
     non_finite_[i] = Finite(next[i]) ? 0 : 1;
   }
-  times_.physics_cpu_s += Seconds(SteadyClock::now() - start);
+  if (timing_) times_.physics_cpu_s += Seconds(SteadyClock::now() - start);
 }
 
 void Swarm::VehicleStage(Tick tick, int cur, int nxt, int thread) {
-  const auto start = SteadyClock::now();
+  const auto start = timing_ ? SteadyClock::now() : SteadyClock::time_point();
   const std::vector<BodyState>& truth = truth_[cur];
   for (;;) {
     const int chunk = next_chunk_.fetch_add(1, std::memory_order_relaxed);
@@ -120,7 +122,7 @@ void Swarm::VehicleStage(Tick tick, int cur, int nxt, int thread) {
     for (int i = begin; i < end; ++i) vehicles_[i]->Control(tick);
     for (int i = begin; i < end; ++i) vehicles_[i]->SpinRotors(omega_[cur][i], &omega_[nxt][i]);
   }
-  stack_cpu_s_[thread] += Seconds(SteadyClock::now() - start);
+  if (timing_) stack_cpu_s_[thread] += Seconds(SteadyClock::now() - start);
 }
 
 void Swarm::ContactStage() {
@@ -153,7 +155,7 @@ void Swarm::ContactStage() {
 }
 
 void Swarm::Step() {
-  const auto start = SteadyClock::now();
+  const auto start = timing_ ? SteadyClock::now() : SteadyClock::time_point();
   const Tick tick = clock_.tick;
   const int cur = Parity();
   const int nxt = cur ^ 1;
@@ -165,7 +167,7 @@ void Swarm::Step() {
   };
   pool_.Run(work);
 
-  const auto serial_start = SteadyClock::now();
+  const auto serial_start = timing_ ? SteadyClock::now() : SteadyClock::time_point();
   ContactStage();
   for (int i = 0; i < size(); ++i) {
     if (non_finite_[i] && vehicles_[i]->status() != VehicleStatus::kNonFinite) {
@@ -177,11 +179,13 @@ void Swarm::Step() {
     }
   }
   ++clock_.tick;
-  const auto end = SteadyClock::now();
-  times_.serial_s += Seconds(end - serial_start);
-  times_.wall_s += Seconds(end - start);
-  times_.stack_cpu_s = 0;
-  for (double s : stack_cpu_s_) times_.stack_cpu_s += s;
+  if (timing_) {
+    const auto end = SteadyClock::now();
+    times_.serial_s += Seconds(end - serial_start);
+    times_.wall_s += Seconds(end - start);
+    times_.stack_cpu_s = 0;
+    for (double s : stack_cpu_s_) times_.stack_cpu_s += s;
+  }
 }
 
 }  // namespace cfswarm

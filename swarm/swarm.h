@@ -78,6 +78,8 @@ class Swarm {
   // False once any vehicle's state is NaN or infinite; the message names it and the tick.
   bool healthy() const { return health_message_.empty(); }
   const std::string& health_message() const { return health_message_; }
+  // Stage timing (off by default: reading the clock costs a visible share of a small swarm's tick).
+  void EnableStageTiming(bool on) { timing_ = on; }
   const StageTimes& times() const { return times_; }
   const SwarmConfig& config() const { return config_; }
 
@@ -90,7 +92,8 @@ class Swarm {
   SwarmConfig config_;
   Clock clock_;
   std::unique_ptr<BulletWorld> world_;
-  std::vector<std::unique_ptr<Vehicle>> vehicles_;
+  std::vector<std::unique_ptr<Vehicle>> vehicles_;  // touched only by the vehicle stage
+  std::vector<VehiclePhysics> physics_;             // read only by the physics stage
   // Double buffers indexed by tick parity: [k & 1] is read during tick k, [(k + 1) & 1] written.
   std::array<std::vector<BodyState>, 2> truth_;
   std::array<std::vector<RotorSpeeds>, 2> omega_;
@@ -109,6 +112,7 @@ class Swarm {
   std::int64_t crash_count_ = 0;
   std::string health_message_;
   StageTimes times_;
+  bool timing_ = false;
 };
 
 // "cf2" < "cf10": digit runs compare as numbers.

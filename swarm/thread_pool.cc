@@ -1,19 +1,32 @@
 #include "swarm/thread_pool.h"
 
+#include <chrono>
 #include <stdexcept>
 
 namespace cfswarm {
 namespace {
 
-inline void CpuRelax() {
-#if defined(__x86_64__) || defined(__i386__)
-  __builtin_ia32_pause();
-#endif
-}
+// No PAUSE instruction: under KVM, a PAUSE loop triggers pause-loop exits and the hypervisor
+// deschedules the spinning vCPU, which costs several microseconds per tick (measured here).
+inline void CpuRelax() { std::atomic_signal_fence(std::memory_order_seq_cst); }
 
-// About a few hundred microseconds of spinning before a thread sleeps: a tick's serial part is
-// shorter than that, so in a running simulation the workers rarely enter the kernel.
-constexpr int kSpinIterations = 20000;
+// How long a thread spins before it sleeps. Waking a sleeping thread costs about 10 us on the
+// 2-vCPU machines we measure on (a halted vCPU must be kicked), several times a small swarm's
+// whole tick; so threads spin through any gap shorter than this and sleep only when idle.
+constexpr auto kSpinTime = std::chrono::microseconds(500);
+
+// Spins until ready() or kSpinTime has passed; returns ready().
+template <class Ready>
+bool SpinUntil(Ready ready) {
+  const auto deadline = std::chrono::steady_clock::now() + kSpinTime;
+  for (;;) {
+    for (int i = 0; i < 64; ++i) {
+      if (ready()) return true;
+      CpuRelax();
+    }
+    if (std::chrono::steady_clock::now() > deadline) return ready();
+  }
+}
 
 }  // namespace
 
@@ -40,30 +53,20 @@ void ThreadPool::RunImpl(Task task, void* ctx) {
   generation_.fetch_add(1, std::memory_order_release);
   generation_.notify_all();
   task(ctx, 0);
-  for (int spin = 0;; ++spin) {
+  for (;;) {
+    if (SpinUntil([this] { return pending_.load(std::memory_order_acquire) == 0; })) return;
     const int pending = pending_.load(std::memory_order_acquire);
-    if (pending == 0) return;
-    if (spin < kSpinIterations) {
-      CpuRelax();
-    } else {
-      pending_.wait(pending, std::memory_order_acquire);
-    }
+    if (pending != 0) pending_.wait(pending, std::memory_order_acquire);
   }
 }
 
 void ThreadPool::WorkerLoop(int thread) {
-  std::uint64_t seen = 0;
+  std::uint32_t seen = 0;
   for (;;) {
-    std::uint64_t generation = generation_.load(std::memory_order_acquire);
-    for (int spin = 0; generation == seen; ++spin) {
-      if (spin < kSpinIterations) {
-        CpuRelax();
-      } else {
-        generation_.wait(seen, std::memory_order_acquire);
-      }
-      generation = generation_.load(std::memory_order_acquire);
+    while (!SpinUntil([&] { return generation_.load(std::memory_order_acquire) != seen; })) {
+      generation_.wait(seen, std::memory_order_acquire);
     }
-    seen = generation;
+    seen = generation_.load(std::memory_order_acquire);
     if (stop_.load(std::memory_order_relaxed)) return;
     task_(ctx_, thread);
     if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) pending_.notify_one();

@@ -31,7 +31,7 @@ class ThreadPool {
   void WorkerLoop(int thread);
 
   std::vector<std::thread> workers_;
-  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<std::uint32_t> generation_{0};  // 32 bits: futex-backed wait
   std::atomic<int> pending_{0};
   std::atomic<bool> stop_{false};
   Task task_ = nullptr;

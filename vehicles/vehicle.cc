@@ -54,8 +54,7 @@ Vehicle::Vehicle(const VehicleSpec& spec, int physics_rate_hz, std::uint64_t run
       odometry_(spec.params.odometry, dt_s_,
                 StreamSeed(run_seed, HashId(spec.id), static_cast<std::uint64_t>(Stream::kOdometry))),
       controller_(MakeController(spec, physics_rate_hz)),
-      schedule_(spec.actions, LandingParams{spec.spawn_p_W.z(), 0.03}),
-      disturbances_(spec.disturbances) {
+      schedule_(spec.actions, LandingParams{spec.spawn_p_W.z(), 0.03}) {
   if (spec.estimator == EstimatorKind::kComplementary) {
     filter_.emplace(spec.filter);
     filter_divisor_ = Schedule::Divisor("estimator", spec.filter.rate_hz, physics_rate_hz);
@@ -128,7 +127,10 @@ void Vehicle::SpinRotors(const RotorSpeeds& omega, RotorSpeeds* omega_next) cons
   rotors_.Lag(command_, omega_next);
 }
 
-void Vehicle::PhysicsWrench(const BodyState& truth, Tick tick, const RotorSpeeds& omega,
+VehiclePhysics::VehiclePhysics(const VehicleSpec& spec, int physics_rate_hz)
+    : rotors_(spec.params, 1.0 / physics_rate_hz), disturbances_(spec.disturbances) {}
+
+void VehiclePhysics::BodyWrench(const BodyState& truth, Tick tick, const RotorSpeeds& omega,
                             const Eigen::Vector3d& wind_W, Eigen::Vector3d* f_W,
                             Eigen::Vector3d* tau_W) const {
   const Eigen::Vector3d v_air_B = truth.q_WB.conjugate() * (truth.v_W - wind_W);

@@ -46,6 +46,22 @@ struct VehicleSpec {
   std::vector<Disturbance> disturbances;
 };
 
+// What acts on a vehicle's body during the physics step: its rotors (from their speeds and the air
+// velocity) and any scheduled disturbance. Kept apart from the on-board stack because the physics
+// thread reads it while other threads update the stacks: sharing cache lines would stall both.
+class VehiclePhysics {
+ public:
+  VehiclePhysics(const VehicleSpec& spec, int physics_rate_hz);
+
+  // The wrench to apply during the physics step of tick k, world frame, about the CoG.
+  void BodyWrench(const BodyState& truth, Tick tick, const RotorSpeeds& omega,
+              const Eigen::Vector3d& wind_W, Eigen::Vector3d* f_W, Eigen::Vector3d* tau_W) const;
+
+ private:
+  RotorModel rotors_;
+  std::vector<Disturbance> disturbances_;
+};
+
 enum class VehicleStatus : std::uint8_t { kOk, kCrashed, kNonFinite };
 const char* ToString(VehicleStatus status);
 
@@ -63,11 +79,6 @@ class Vehicle {
   // The rotor lag: this tick's speeds (read-only: the physics step uses them at the same time)
   // and the command give the next tick's.
   void SpinRotors(const RotorSpeeds& omega, RotorSpeeds* omega_next) const;
-
-  // The rotor and disturbance wrench to apply during the physics step of tick k, world frame.
-  void PhysicsWrench(const BodyState& truth, Tick tick, const RotorSpeeds& omega,
-                     const Eigen::Vector3d& wind_W, Eigen::Vector3d* f_W,
-                     Eigen::Vector3d* tau_W) const;
 
   const std::string& id() const { return id_; }
   const Crazyflie2Params& params() const { return params_; }
@@ -105,7 +116,6 @@ class Vehicle {
   Tick calibration_ticks_ = 0;
   std::unique_ptr<Controller> controller_;
   SetpointSchedule schedule_;
-  std::vector<Disturbance> disturbances_;
 
   // Per-tick state.
   Eigen::Vector3d v_prev_W_ = Eigen::Vector3d::Zero();  // for the IMU's acceleration

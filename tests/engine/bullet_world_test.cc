@@ -1,0 +1,200 @@
+#include "engine/bullet_world.h"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace cfswarm {
+namespace {
+
+constexpr double kG = 9.81;
+constexpr double kDt = 0.001;
+
+// A Crazyflie-sized body (reference section 2), written here rather than loaded.
+BodySpec CrazyflieBody(const Eigen::Vector3d& p_W) {
+  BodySpec spec;
+  spec.mass_kg = 0.027;
+  spec.inertia_kgm2 = {1.657171e-5, 1.657171e-5, 2.9261652e-5};
+  spec.box_size_m = {0.045, 0.045, 0.03};
+  spec.p_W = p_W;
+  return spec;
+}
+
+double AngleBetween(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  return a.angularDistance(b);
+}
+
+TEST_CASE("BulletWorld: free fall matches the closed form of semi-implicit Euler") {
+  WorldConfig config;
+  config.ground = false;
+  BulletWorld world(config, kDt);
+  const double z0 = 100.0;
+  const int body = world.AddBody(CrazyflieBody({0.3, -0.2, z0}));
+  CHECK(world.num_bodies() == 1);
+  CHECK(world.dt_s() == kDt);
+  // Semi-implicit (symplectic) Euler: v_n = -g n dt, z_n = z0 - g dt^2 n (n + 1) / 2. It differs
+  // from the continuous z0 - g t^2/2 by g dt t / 2 (4.9 mm after 1 s), so a tolerance of 1e-9 m on
+  // the discrete form distinguishes the two schemes (and any extra damping) by six orders of
+  // magnitude.
+  for (int n = 1; n <= 2000; ++n) {
+    world.Step();
+    if (n % 250 != 0) continue;
+    const BodyState s = world.State(body);
+    const double t = n * kDt;
+    CAPTURE(n);
+    CHECK(s.p_W.z() == doctest::Approx(z0 - kG * kDt * kDt * n * (n + 1) / 2.0).epsilon(1e-11));
+    CHECK(s.v_W.z() == doctest::Approx(-kG * t).epsilon(1e-11));
+    // And within the scheme's known O(dt) deviation of the continuous solution.
+    CHECK(std::abs(s.p_W.z() - (z0 - kG * t * t / 2.0)) <= kG * kDt * t / 2.0 + 1e-9);
+    CHECK(s.p_W.x() == doctest::Approx(0.3).epsilon(1e-12));
+    CHECK(s.p_W.y() == doctest::Approx(-0.2).epsilon(1e-12));
+    CHECK(s.v_W.head<2>().norm() < 1e-12);
+    CHECK(s.w_B.norm() < 1e-12);
+    CHECK(AngleBetween(s.q_WB, Eigen::Quaterniond::Identity()) < 1e-12);
+  }
+  CHECK(world.contacts().empty());
+}
+
+TEST_CASE("BulletWorld: a body resting on the ground stays put, reports contact and never sleeps") {
+  WorldConfig config;
+  config.ground = true;
+  BulletWorld world(config, kDt);
+  const double m = 0.027;
+  const int body = world.AddBody(CrazyflieBody({0.0, 0.0, 0.015}));
+  // Ten seconds: Bullet's default deactivation time is 2 s, so a sleeping body would be asleep.
+  double max_dz = 0.0;
+  for (int n = 0; n < 10000; ++n) {
+    world.Step();
+    max_dz = std::max(max_dz, std::abs(world.State(body).p_W.z() - 0.015));
+  }
+  const BodyState rest = world.State(body);
+  // Placed exactly touching, it neither sinks nor bounces: 10 um (a body falling through would be
+  // metres away, one jittering on the 1 mm collision margin would move by ~1 mm).
+  CHECK(max_dz < 1e-5);
+  CHECK(rest.v_W.norm() < 1e-5);
+  CHECK(rest.p_W.head<2>().norm() < 1e-4);
+  CHECK(AngleBetween(rest.q_WB, Eigen::Quaterniond::Identity()) < 1e-3);
+
+  REQUIRE(world.contacts().size() == 1);
+  const ContactPair& contact = world.contacts()[0];
+  CHECK(contact.body_a == ContactPair::kGround);
+  CHECK(contact.body_b == body);
+  CHECK(std::abs(contact.p_W.z()) < 2e-3);
+  // At rest the ground's normal impulse per step carries the weight: m g dt.
+  CHECK(contact.impulse_Ns == doctest::Approx(m * kG * kDt).epsilon(1e-3));
+
+  // Twice the weight upward for 0.1 s: net acceleration +g, so it rises by the semi-implicit Euler
+  // distance g dt^2 n (n + 1) / 2 = 49.54 mm at v = g t. A sleeping body would ignore the force.
+  for (int n = 0; n < 100; ++n) {
+    world.SetWrench(body, Eigen::Vector3d(0, 0, 2.0 * m * kG), Eigen::Vector3d::Zero());
+    world.Step();
+  }
+  const BodyState lifted = world.State(body);
+  CHECK(lifted.p_W.z() - rest.p_W.z() == doctest::Approx(kG * kDt * kDt * 5050).epsilon(1e-4));
+  CHECK(lifted.v_W.z() == doctest::Approx(kG * 0.1).epsilon(1e-4));
+  CHECK(world.contacts().empty());
+}
+
+TEST_CASE(
+    "BulletWorld: stacked bodies report canonical contact pairs, the ground one carrying both") {
+  WorldConfig config;
+  BulletWorld world(config, kDt);
+  // Index 0 on top of index 1; body_a < body_b in every pair and the ground is body_a = -1.
+  const int top = world.AddBody(CrazyflieBody({0.0, 0.0, 0.045}));
+  const int bottom = world.AddBody(CrazyflieBody({0.0, 0.0, 0.015}));
+  for (int n = 0; n < 2000; ++n) world.Step();
+  REQUIRE(world.contacts().size() == 2);
+  CHECK(world.contacts()[0].body_a == ContactPair::kGround);
+  CHECK(world.contacts()[0].body_b == bottom);
+  CHECK(world.contacts()[1].body_a == top);
+  CHECK(world.contacts()[1].body_b == bottom);
+  CHECK(world.contacts()[0].impulse_Ns == doctest::Approx(2 * 0.027 * kG * kDt).epsilon(0.005));
+  CHECK(world.contacts()[1].impulse_Ns == doctest::Approx(0.027 * kG * kDt).epsilon(0.005));
+  CHECK(std::abs(world.State(top).p_W.z() - 0.045) < 1e-4);
+  CHECK(std::abs(world.State(bottom).p_W.z() - 0.015) < 1e-4);
+}
+
+TEST_CASE("BulletWorld: SetWrench acts for exactly one step") {
+  WorldConfig config;
+  config.ground = false;
+  config.gravity_W.setZero();
+  BulletWorld world(config, kDt);
+  BodySpec spec = CrazyflieBody({1.0, 2.0, 3.0});
+  spec.inertia_kgm2 = {1e-5, 2e-5, 3e-5};
+  // Yawed by +90 deg: body x is world +y, body y is world -x.
+  spec.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()));
+  const int body = world.AddBody(spec);
+
+  const Eigen::Vector3d f_W(0.027, -0.054, 0.0135);  // a = (1, -2, 0.5) m/s^2
+  const Eigen::Vector3d tau_W(4e-6, 0.0, 0.0);       // about world x = body -y
+  world.SetWrench(body, f_W, tau_W);
+  world.Step();
+  const Eigen::Vector3d v1 = f_W / spec.mass_kg * kDt;
+  // World-x torque on a body whose -y axis is world x: w_B = (0, -tau / Iyy dt, 0).
+  const Eigen::Vector3d w1_B(0.0, -4e-6 / 2e-5 * kDt, 0.0);
+  BodyState s = world.State(body);
+  CHECK((s.v_W - v1).norm() < 1e-12);
+  CHECK((s.w_B - w1_B).norm() < 1e-9);
+  CHECK((s.p_W - (Eigen::Vector3d(1, 2, 3) + v1 * kDt)).norm() < 1e-12);
+
+  // No wrench afterwards: velocity and rate stay constant (a lingering force would keep adding).
+  for (int n = 0; n < 99; ++n) world.Step();
+  s = world.State(body);
+  CHECK((s.v_W - v1).norm() < 1e-12);
+  CHECK((s.w_B - w1_B).norm() < 1e-9);
+  CHECK((s.p_W - (Eigen::Vector3d(1, 2, 3) + v1 * kDt * 100)).norm() < 1e-10);
+  // Rotating at 2e-4 rad/s about body y for 0.1 s turns it by 2e-5 rad.
+  CHECK(AngleBetween(s.q_WB, spec.q_WB) == doctest::Approx(2e-4 * 0.1).epsilon(1e-6));
+
+  // A second SetWrench before the same step replaces, not adds.
+  world.SetWrench(body, Eigen::Vector3d(1, 0, 0), Eigen::Vector3d::Zero());
+  world.SetWrench(body, -f_W, Eigen::Vector3d::Zero());
+  world.Step();
+  CHECK(world.State(body).v_W.norm() < 1e-12);
+}
+
+TEST_CASE(
+    "BulletWorld: SetState places the body, whose body-frame rate turns it about its own axes") {
+  WorldConfig config;
+  config.ground = false;
+  config.gravity_W.setZero();
+  BulletWorld world(config, kDt);
+  BodySpec spec = CrazyflieBody({0, 0, 1});
+  spec.inertia_kgm2 = {2e-5, 2e-5, 2e-5};  // spherical: a constant rate is a free motion
+  const int body = world.AddBody(spec);
+  BodyState placed;
+  placed.p_W = {1.0, -2.0, 3.0};
+  placed.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()));
+  placed.v_W = {0.5, 0.0, -0.25};
+  placed.w_B = {2.0, 0.0, 0.0};  // about the body's own x axis
+  world.SetState(body, placed);
+  const BodyState s0 = world.State(body);
+  CHECK((s0.p_W - placed.p_W).norm() < 1e-12);
+  CHECK(s0.q_WB.angularDistance(placed.q_WB) < 1e-12);
+  for (int n = 0; n < 100; ++n) world.Step();
+  const BodyState s = world.State(body);
+  // Free motion for 0.1 s: straight line, and a rotation of 0.2 rad about body x
+  // (right-multiplied).
+  CHECK((s.p_W - (placed.p_W + placed.v_W * 0.1)).norm() < 1e-12);
+  const Eigen::Quaterniond expected =
+      placed.q_WB * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX());
+  CHECK(s.q_WB.angularDistance(expected) < 1e-9);
+  CHECK((s.w_B - placed.w_B).norm() < 1e-9);
+}
+
+TEST_CASE("BulletWorld: invalid configurations are rejected") {
+  WorldConfig config;
+  CHECK_THROWS_AS(BulletWorld(config, 0.0), std::invalid_argument);
+  BulletWorld world(config, kDt);
+  BodySpec massless = CrazyflieBody({0, 0, 1});
+  massless.mass_kg = 0.0;
+  CHECK_THROWS_AS(world.AddBody(massless), std::invalid_argument);
+  BodySpec thin = CrazyflieBody({0, 0, 1});
+  thin.box_size_m = {0.045, 0.045, 0.001};
+  CHECK_THROWS_AS(world.AddBody(thin), std::invalid_argument);
+  CHECK(world.num_bodies() == 0);
+}
+
+}  // namespace
+}  // namespace cfswarm
