@@ -53,7 +53,8 @@ cfswarm_library(cfswarm_vehicles
   vehicles/motor_speeds_controller.cc vehicles/setpoint_schedule.cc vehicles/vehicle.cc)
 target_link_libraries(cfswarm_vehicles PUBLIC cfswarm_worlds)
 
-cfswarm_library(cfswarm_swarm swarm/thread_pool.cc swarm/swarm.cc swarm/formation.cc)
+cfswarm_library(cfswarm_swarm swarm/thread_pool.cc swarm/swarm.cc swarm/formation.cc
+  swarm/partitioner.cc)
 target_link_libraries(cfswarm_swarm PUBLIC cfswarm_vehicles Threads::Threads)
 
 cfswarm_library(cfswarm_io io/yaml_params.cc io/param_files.cc io/scenario.cc io/csv_log.cc

@@ -6,8 +6,9 @@
 #include <stdexcept>
 #include <string>
 
-static_assert(sizeof(btScalar) == 8,
-              "cfswarm links Bullet in double precision (bullet-float64): compile and link must agree");
+static_assert(
+    sizeof(btScalar) == 8,
+    "cfswarm links Bullet in double precision (bullet-float64): compile and link must agree");
 
 namespace cfswarm {
 namespace {
@@ -20,20 +21,44 @@ constexpr double kCollisionMargin = 0.001;
 // Half the edge of the ground slab, m.
 constexpr double kGroundHalfSize = 1.0e4;
 
+// Bullet's built-in profiler is entered and left some twenty times per step; nothing here reads
+// it, so its hooks are replaced by functions that do nothing.
+void NoProfileEnter(const char*) {}
+void NoProfileLeave() {}
+
 }  // namespace
 
-struct BulletWorld::Impl {
-  btDefaultCollisionConfiguration collision_config;
+// One independent Bullet world with its own ground.
+struct Partition {
+  // Bullet preallocates pools of 4096 manifolds and algorithms per configuration (several MB);
+  // a partition rarely has more than a few hundred touching pairs, and pools grow on demand.
+  static btDefaultCollisionConstructionInfo PoolSizes() {
+    btDefaultCollisionConstructionInfo info;
+    info.m_defaultMaxPersistentManifoldPoolSize = 512;
+    info.m_defaultMaxCollisionAlgorithmPoolSize = 512;
+    return info;
+  }
+  btDefaultCollisionConfiguration collision_config{PoolSizes()};
   btCollisionDispatcher dispatcher{&collision_config};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
-
-  std::unique_ptr<btCollisionShape> ground_shape;
   std::unique_ptr<btRigidBody> ground_body;
-  // Shapes are shared between bodies of the same size and mass properties.
+  std::vector<int> members;
+  std::vector<ContactPair> contacts;
+
+  ~Partition() {
+    if (ground_body) world.removeRigidBody(ground_body.get());
+  }
+};
+
+struct BulletWorld::Impl {
+  std::unique_ptr<btCollisionShape> ground_shape;
+  // Shapes are shared between bodies (and partitions): Bullet only reads them while stepping.
   std::vector<std::unique_ptr<btBoxShape>> shapes;
+  std::vector<std::unique_ptr<Partition>> partitions;
   std::vector<std::unique_ptr<btRigidBody>> bodies;
+  std::vector<int> partition_of;
 
   btBoxShape* ShapeFor(const Eigen::Vector3d& size) {
     const btVector3 half = ToBt(size * 0.5);
@@ -47,38 +72,52 @@ struct BulletWorld::Impl {
   }
 
   ~Impl() {
-    for (auto& body : bodies) world.removeRigidBody(body.get());
-    if (ground_body) world.removeRigidBody(ground_body.get());
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      partitions[partition_of[i]]->world.removeRigidBody(bodies[i].get());
+    }
   }
 };
 
-BulletWorld::BulletWorld(const WorldConfig& config, double dt_s)
+BulletWorld::BulletWorld(const WorldConfig& config, double dt_s, int partitions)
     : impl_(std::make_unique<Impl>()), dt_s_(dt_s) {
   if (!(dt_s > 0.0)) throw std::invalid_argument("physics step must be positive");
-  impl_->world.setGravity(ToBt(config.gravity_W));
-  // A swarm run must not depend on the order the solver happens to visit constraints in.
-  impl_->world.getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
+  if (partitions < 1) throw std::invalid_argument("a world needs at least one partition");
+  btSetCustomEnterProfileZoneFunc(NoProfileEnter);
+  btSetCustomLeaveProfileZoneFunc(NoProfileLeave);
   if (config.ground) {
     // The ground is a thick static slab with its top face at z = 0, not a btStaticPlaneShape: a
     // plane's bounding box is infinite, so the broadphase would pair it with every airborne drone
     // and run the narrowphase for each of them every step.
-    impl_->ground_shape = std::make_unique<btBoxShape>(btVector3(kGroundHalfSize, kGroundHalfSize, 0.5));
-    btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, impl_->ground_shape.get());
-    info.m_startWorldTransform.setOrigin(btVector3(0, 0, -0.5));
-    info.m_friction = config.ground_friction;
-    info.m_restitution = config.ground_restitution;
-    impl_->ground_body = std::make_unique<btRigidBody>(info);
-    impl_->ground_body->setUserIndex(ContactPair::kGround);
-    impl_->world.addRigidBody(impl_->ground_body.get());
+    impl_->ground_shape =
+        std::make_unique<btBoxShape>(btVector3(kGroundHalfSize, kGroundHalfSize, 0.5));
+  }
+  for (int p = 0; p < partitions; ++p) {
+    auto partition = std::make_unique<Partition>();
+    partition->world.setGravity(ToBt(config.gravity_W));
+    // A swarm run must not depend on the order the solver happens to visit constraints in.
+    partition->world.getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
+    if (config.ground) {
+      btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, impl_->ground_shape.get());
+      info.m_startWorldTransform.setOrigin(btVector3(0, 0, -0.5));
+      info.m_friction = config.ground_friction;
+      info.m_restitution = config.ground_restitution;
+      partition->ground_body = std::make_unique<btRigidBody>(info);
+      partition->ground_body->setUserIndex(ContactPair::kGround);
+      partition->world.addRigidBody(partition->ground_body.get());
+    }
+    impl_->partitions.push_back(std::move(partition));
   }
 }
 
 BulletWorld::~BulletWorld() = default;
 
-int BulletWorld::AddBody(const BodySpec& spec) {
+int BulletWorld::AddBody(const BodySpec& spec, int partition) {
   if (!(spec.mass_kg > 0.0)) throw std::invalid_argument("body mass must be positive");
   if (!(spec.box_size_m.minCoeff() > 2.0 * kCollisionMargin)) {
     throw std::invalid_argument("body box edges must exceed 2 mm");
+  }
+  if (partition < 0 || partition >= num_partitions()) {
+    throw std::invalid_argument("no partition " + std::to_string(partition));
   }
   btBoxShape* shape = impl_->ShapeFor(spec.box_size_m);
   const btTransform pose(btQuaternion(spec.q_WB.x(), spec.q_WB.y(), spec.q_WB.z(), spec.q_WB.w()),
@@ -96,12 +135,33 @@ int BulletWorld::AddBody(const BodySpec& spec) {
   body->setActivationState(DISABLE_DEACTIVATION);
   const int index = static_cast<int>(impl_->bodies.size());
   body->setUserIndex(index);
-  impl_->world.addRigidBody(body.get());
+  impl_->partitions[partition]->world.addRigidBody(body.get());
+  impl_->partitions[partition]->members.push_back(index);
   impl_->bodies.push_back(std::move(body));
+  impl_->partition_of.push_back(partition);
   return index;
 }
 
 int BulletWorld::num_bodies() const { return static_cast<int>(impl_->bodies.size()); }
+int BulletWorld::num_partitions() const { return static_cast<int>(impl_->partitions.size()); }
+int BulletWorld::partition_of(int body) const { return impl_->partition_of[body]; }
+const std::vector<int>& BulletWorld::members(int partition) const {
+  return impl_->partitions[partition]->members;
+}
+
+void BulletWorld::MoveBody(int body, int partition) {
+  const int from = impl_->partition_of[body];
+  if (from == partition) return;
+  btRigidBody* b = impl_->bodies[body].get();
+  Partition& src = *impl_->partitions[from];
+  Partition& dst = *impl_->partitions[partition];
+  // The body object, and so its exact state, moves; only its contact caches stay behind.
+  src.world.removeRigidBody(b);
+  dst.world.addRigidBody(b);
+  src.members.erase(std::find(src.members.begin(), src.members.end(), body));
+  dst.members.insert(std::lower_bound(dst.members.begin(), dst.members.end(), body), body);
+  impl_->partition_of[body] = partition;
+}
 
 void BulletWorld::SetWrench(int body, const Eigen::Vector3d& f_W, const Eigen::Vector3d& tau_W) {
   btRigidBody* b = impl_->bodies[body].get();
@@ -111,11 +171,17 @@ void BulletWorld::SetWrench(int body, const Eigen::Vector3d& f_W, const Eigen::V
 }
 
 void BulletWorld::Step() {
-  // maxSubSteps = 0: one step of exactly dt, no interpolation, no internal clock.
-  impl_->world.stepSimulation(dt_s_, 0, dt_s_);
+  for (int p = 0; p < num_partitions(); ++p) StepPartition(p);
+  GatherContacts();
+}
 
-  contacts_.clear();
-  btDispatcher* dispatcher = impl_->world.getDispatcher();
+void BulletWorld::StepPartition(int partition) {
+  Partition& part = *impl_->partitions[partition];
+  // maxSubSteps = 0: one step of exactly dt, no interpolation, no internal clock.
+  part.world.stepSimulation(dt_s_, 0, dt_s_);
+
+  part.contacts.clear();
+  btDispatcher* dispatcher = part.world.getDispatcher();
   const int num_manifolds = dispatcher->getNumManifolds();
   for (int m = 0; m < num_manifolds; ++m) {
     const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
@@ -132,8 +198,15 @@ void BulletWorld::Step() {
     int a = manifold->getBody0()->getUserIndex();
     int b = manifold->getBody1()->getUserIndex();
     if (a > b) std::swap(a, b);
-    contacts_.push_back(
+    part.contacts.push_back(
         {a, b, impulse, ToEigen(manifold->getContactPoint(0).getPositionWorldOnB())});
+  }
+}
+
+void BulletWorld::GatherContacts() {
+  contacts_.clear();
+  for (const auto& part : impl_->partitions) {
+    contacts_.insert(contacts_.end(), part->contacts.begin(), part->contacts.end());
   }
   // The manifold order is the broadphase's; sort so that consumers see a canonical order.
   std::sort(contacts_.begin(), contacts_.end(), [](const ContactPair& l, const ContactPair& r) {

@@ -1,5 +1,6 @@
 // The Bullet boundary. Bullet types never leave engine/: bodies are addressed by index and their
-// state crosses as Eigen types. The world does not own time: Step() advances exactly one fixed step.
+// state crosses as Eigen types. The world does not own time: Step() advances exactly one fixed
+// step.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -37,31 +38,46 @@ struct BodyState {
 struct ContactPair {
   static constexpr int kGround = -1;
   int body_a = 0;
-  int body_b = 0;          // body_a < body_b, or kGround in body_a
-  double impulse_Ns = 0;   // sum of the normal impulses of the pair's contact points
+  int body_b = 0;         // body_a < body_b, or kGround in body_a
+  double impulse_Ns = 0;  // sum of the normal impulses of the pair's contact points
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  // one contact point
 };
 
+// The world may be split into partitions: independent Bullet worlds (each with its own ground)
+// that can be stepped at the same time on different threads. A body is in exactly one partition;
+// bodies interact only with bodies of their own partition, so the caller keeps bodies that may
+// touch in one partition (swarm/partitioner.h). With one partition this is a plain Bullet world.
 class BulletWorld {
  public:
-  BulletWorld(const WorldConfig& config, double dt_s);
+  BulletWorld(const WorldConfig& config, double dt_s, int partitions = 1);
   ~BulletWorld();
   BulletWorld(const BulletWorld&) = delete;
   BulletWorld& operator=(const BulletWorld&) = delete;
 
   // Bodies never sleep. Returns the body's index (0, 1, ... in insertion order).
-  int AddBody(const BodySpec& spec);
+  int AddBody(const BodySpec& spec, int partition = 0);
   int num_bodies() const;
+  int num_partitions() const;
+  int partition_of(int body) const;
+  // The bodies of a partition, in ascending index order.
+  const std::vector<int>& members(int partition) const;
+  // Moves a body to another partition, keeping its state exactly; not during a step.
+  void MoveBody(int body, int partition);
 
   // The force (at the centre of gravity) and torque to apply during the next step, world frame.
-  // Bullet clears applied forces after every step, so callers set them before each Step().
+  // Bullet clears applied forces after every step, so callers set them before each step.
   void SetWrench(int body, const Eigen::Vector3d& f_W, const Eigen::Vector3d& tau_W);
-  // Advances exactly one step of dt_s, then gathers the contact pairs of that step.
+  // Advances exactly one step of dt_s: every partition, then GatherContacts().
   void Step();
+  // One partition's step and its contact pairs. Distinct partitions may be stepped concurrently
+  // (with SetWrench and State on their own bodies); then call GatherContacts() once.
+  void StepPartition(int partition);
+  void GatherContacts();
 
   BodyState State(int body) const;
   // Places a body with the given pose and velocities; for tests and resets, not for the tick.
   void SetState(int body, const BodyState& state);
+  // Pairs touching after the last step, sorted by (body_a, body_b).
   const std::vector<ContactPair>& contacts() const { return contacts_; }
   double dt_s() const { return dt_s_; }
 

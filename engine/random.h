@@ -1,5 +1,6 @@
 // Deterministic random streams. There is no global or default-seeded engine: every stream is seeded
-// from (run seed, vehicle key, stream id), so adding a stream to one vehicle never changes another's.
+// from (run seed, vehicle key, stream id), so adding a stream to one vehicle never changes
+// another's.
 #pragma once
 
 #include <cmath>

@@ -43,7 +43,8 @@ BenchResult RunCase(const Scenario& scenario, int vehicles, int threads, double 
                               static_cast<Tick>(std::ceil(kMinVehicleSteps / vehicles)));
   const auto start = std::chrono::steady_clock::now();
   for (Tick k = 0; k < ticks; ++k) swarm.Step();
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   BenchResult r;
   r.vehicles = vehicles;
   r.threads = threads;
@@ -58,7 +59,8 @@ BenchResult RunCase(const Scenario& scenario, int vehicles, int threads, double 
 }
 
 // Each case runs in its own process, so that memory and caches of one case never flatter the next.
-bool RunIsolated(const Scenario& scenario, int vehicles, int threads, double seconds, BenchResult* out) {
+bool RunIsolated(const Scenario& scenario, int vehicles, int threads, double seconds,
+                 BenchResult* out) {
   int fds[2];
   if (pipe(fds) != 0) return false;
   const pid_t pid = fork();
@@ -81,18 +83,21 @@ bool RunIsolated(const Scenario& scenario, int vehicles, int threads, double sec
 
 int RunBench(const BenchOptions& options) {
   try {
-    const std::string path = options.scenario.empty()
-                                 ? (std::filesystem::path(DataDir()) / "scenarios" / "swarm_1000.yaml").string()
-                                 : options.scenario;
+    const std::string path =
+        options.scenario.empty()
+            ? (std::filesystem::path(DataDir()) / "scenarios" / "swarm_1000.yaml").string()
+            : options.scenario;
     const Scenario scenario = LoadScenario(path);
-    if (scenario.groups.empty()) throw InputError(path + ": the benchmark needs a scenario with a 'swarms' entry");
+    if (scenario.groups.empty())
+      throw InputError(path + ": the benchmark needs a scenario with a 'swarms' entry");
     const int rate = scenario.swarm.physics_rate_hz;
     std::fprintf(stdout,
                  "cfswarm bench: %s, full stack, %d Hz, %.1f simulated s per case (at least 10^6 "
                  "vehicle-steps), no logging\n",
                  path.c_str(), rate, options.seconds);
-    std::fprintf(stdout, "%9s %7s %8s %8s %10s %14s %9s %9s %9s %9s %11s\n", "vehicles", "threads", "sim_s",
-                 "wall_s", "rtf", "veh-steps/s", "us/step", "stack_us", "bullet_us", "rest_us", "KiB/vehicle");
+    std::fprintf(stdout, "%9s %7s %8s %8s %10s %14s %9s %9s %9s %9s %11s\n", "vehicles", "threads",
+                 "sim_s", "wall_s", "rtf", "veh-steps/s", "us/step", "stack_us", "bullet_us",
+                 "rest_us", "KiB/vehicle");
     std::vector<BenchResult> results;
     for (int n : options.vehicles) {
       for (int t : options.threads) {
@@ -102,9 +107,9 @@ int RunBench(const BenchOptions& options) {
           return 1;
         }
         const double us = 1e6 * r.wall_s / (r.sim_s * rate * n);
-        std::fprintf(stdout, "%9d %7d %8.2f %8.3f %10.1f %14.4g %9.3f %9.3f %9.3f %9.3f %11.2f\n", n, t, r.sim_s,
-                     r.wall_s, r.real_time_factor(), r.vehicle_steps_per_s(rate), us, r.stack_us, r.physics_us,
-                     r.serial_us, r.memory_kib_per_vehicle);
+        std::fprintf(stdout, "%9d %7d %8.2f %8.3f %10.1f %14.4g %9.3f %9.3f %9.3f %9.3f %11.2f\n",
+                     n, t, r.sim_s, r.wall_s, r.real_time_factor(), r.vehicle_steps_per_s(rate), us,
+                     r.stack_us, r.physics_us, r.serial_us, r.memory_kib_per_vehicle);
         std::fflush(stdout);
         results.push_back(r);
       }
@@ -115,10 +120,12 @@ int RunBench(const BenchOptions& options) {
       json << "{\"physics_rate_hz\": " << rate << ", \"cases\": [\n";
       for (std::size_t i = 0; i < results.size(); ++i) {
         const BenchResult& r = results[i];
-        json << "  {\"vehicles\": " << r.vehicles << ", \"threads\": " << r.threads << ", \"sim_s\": " << r.sim_s
-             << ", \"wall_s\": " << r.wall_s << ", \"real_time_factor\": " << r.real_time_factor()
-             << ", \"vehicle_steps_per_s\": " << r.vehicle_steps_per_s(rate) << ", \"stack_us\": " << r.stack_us
-             << ", \"bullet_us\": " << r.physics_us << ", \"rest_us\": " << r.serial_us
+        json << "  {\"vehicles\": " << r.vehicles << ", \"threads\": " << r.threads
+             << ", \"sim_s\": " << r.sim_s << ", \"wall_s\": " << r.wall_s
+             << ", \"real_time_factor\": " << r.real_time_factor()
+             << ", \"vehicle_steps_per_s\": " << r.vehicle_steps_per_s(rate)
+             << ", \"stack_us\": " << r.stack_us << ", \"bullet_us\": " << r.physics_us
+             << ", \"rest_us\": " << r.serial_us
              << ", \"memory_kib_per_vehicle\": " << r.memory_kib_per_vehicle << "}"
              << (i + 1 < results.size() ? ",\n" : "\n");
       }

@@ -10,8 +10,8 @@ namespace cfswarm {
 struct BenchOptions {
   std::vector<int> vehicles = {1, 10, 100, 1000, 10000};
   std::vector<int> threads = {1, 2};
-  double seconds = 2.0;        // simulated seconds per case
-  std::string scenario;        // its first swarm's template and formation; default swarm_1000.yaml
+  double seconds = 2.0;  // simulated seconds per case
+  std::string scenario;  // its first swarm's template and formation; default swarm_1000.yaml
   std::string json_path;
 };
 
@@ -20,9 +20,9 @@ struct BenchResult {
   int threads = 0;
   double sim_s = 0;
   double wall_s = 0;
-  double stack_us = 0;     // CPU per vehicle-step in the vehicle stacks (summed over threads)
-  double physics_us = 0;   // CPU per vehicle-step in rotor forces + Bullet step + read-back
-  double serial_us = 0;    // wall per vehicle-step after the parallel part (contacts, health)
+  double stack_us = 0;    // CPU per vehicle-step in the vehicle stacks (summed over threads)
+  double physics_us = 0;  // CPU per vehicle-step in rotor forces + Bullet step + read-back
+  double serial_us = 0;   // wall per vehicle-step after the parallel part (contacts, health)
   double memory_kib_per_vehicle = 0;
   double real_time_factor() const { return sim_s / wall_s; }
   double vehicle_steps_per_s(int rate_hz) const { return vehicles * sim_s * rate_hz / wall_s; }

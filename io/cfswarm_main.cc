@@ -11,7 +11,8 @@
 
 namespace {
 
-constexpr const char* kHelp = R"(cfswarm - a software-in-the-loop simulator for swarms of Crazyflie 2.0
+constexpr const char* kHelp =
+    R"(cfswarm - a software-in-the-loop simulator for swarms of Crazyflie 2.0
 
 Usage:
   cfswarm run SCENARIO.yaml [options]   run a scenario headless
@@ -72,7 +73,8 @@ std::vector<std::string> Split(const std::string& text) {
   std::size_t start = 0;
   while (start <= text.size()) {
     const std::size_t comma = text.find(',', start);
-    const std::string part = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::string part =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     if (!part.empty()) parts.push_back(part);
     if (comma == std::string::npos) break;
     start = comma + 1;

@@ -64,9 +64,10 @@ void CsvLog::Write(const Swarm& swarm) {
     AppendNumber(&line_, t);
     line_ += ',';
     line_ += v.id();
-    for (double x : {s.p_W.x(), s.p_W.y(), s.p_W.z(), s.q_WB.w(), s.q_WB.x(), s.q_WB.y(),
-                     s.q_WB.z(), rpy.x(), rpy.y(), rpy.z(), s.v_W.x(), s.v_W.y(), s.v_W.z(),
-                     s.w_B.x(), s.w_B.y(), s.w_B.z(), w[0], w[1], w[2], w[3]}) {
+    for (double x :
+         {s.p_W.x(), s.p_W.y(), s.p_W.z(), s.q_WB.w(), s.q_WB.x(), s.q_WB.y(), s.q_WB.z(),
+          rpy.x(),   rpy.y(),   rpy.z(),   s.v_W.x(),  s.v_W.y(),  s.v_W.z(),  s.w_B.x(),
+          s.w_B.y(), s.w_B.z(), w[0],      w[1],       w[2],       w[3]}) {
       Number(x);
     }
     const Setpoint& sp = v.setpoint();
@@ -85,8 +86,8 @@ void CsvLog::Write(const Swarm& swarm) {
     const auto names = v.controller().TelemetryNames();
     v.controller().Telemetry(telemetry);
     for (const auto& column : telemetry_columns_) {
-      const auto it = std::find_if(names.begin(), names.end(),
-                                   [&](const char* n) { return column == n; });
+      const auto it =
+          std::find_if(names.begin(), names.end(), [&](const char* n) { return column == n; });
       if (it == names.end()) {
         line_ += ',';
       } else {

@@ -47,8 +47,8 @@ std::string DataDir() {
 
 std::string ResolveParamFile(const std::string& name_or_path, const std::string& shipped_dir,
                              const std::string& from_file) {
-  const bool shipped = name_or_path.find('/') == std::string::npos &&
-                       fs::path(name_or_path).extension() != ".yaml";
+  const bool shipped =
+      name_or_path.find('/') == std::string::npos && fs::path(name_or_path).extension() != ".yaml";
   fs::path path;
   if (shipped) {
     path = fs::path(DataDir()) / shipped_dir / (name_or_path + ".yaml");
@@ -57,9 +57,9 @@ std::string ResolveParamFile(const std::string& name_or_path, const std::string&
     if (path.is_relative() && !from_file.empty()) path = fs::path(from_file).parent_path() / path;
   }
   if (!fs::exists(path)) {
-    const std::string what = shipped ? "no shipped file '" + name_or_path + "' (looked for " +
-                                           path.string() + ")"
-                                     : "file not found: " + path.string();
+    const std::string what =
+        shipped ? "no shipped file '" + name_or_path + "' (looked for " + path.string() + ")"
+                : "file not found: " + path.string();
     throw InputError((from_file.empty() ? std::string("cfswarm") : from_file) + ": " + what);
   }
   return path.lexically_normal().string();

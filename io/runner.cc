@@ -1,12 +1,12 @@
 #include "io/runner.h"
 
+#include <unistd.h>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <thread>
-#include <unistd.h>
 
 #include "io/csv_log.h"
 #include "io/input_error.h"
@@ -27,10 +27,13 @@ std::string ShellQuote(const std::string& s) {
 void PrintSummary(const Swarm& swarm, double wall_s) {
   const double sim_s = swarm.clock().seconds();
   const double steps = static_cast<double>(swarm.clock().tick) * swarm.size();
-  std::fprintf(stderr, "done: %.2f s simulated in %.3f s wall, real-time factor %.1fx, %.3g vehicle-steps/s, %d thread(s)\n",
+  std::fprintf(stderr,
+               "done: %.2f s simulated in %.3f s wall, real-time factor %.1fx, %.3g "
+               "vehicle-steps/s, %d thread(s)\n",
                sim_s, wall_s, sim_s / wall_s, steps / wall_s, swarm.threads());
   std::fprintf(stderr, "contacts: %lld (crashes: %lld)\n",
-               static_cast<long long>(swarm.contact_count()), static_cast<long long>(swarm.crash_count()));
+               static_cast<long long>(swarm.contact_count()),
+               static_cast<long long>(swarm.crash_count()));
   // Distance of each vehicle to its active position set-point.
   double worst = -1, sum = 0;
   int flying = 0, worst_i = -1;
@@ -46,14 +49,17 @@ void PrintSummary(const Swarm& swarm, double wall_s) {
     }
   }
   if (flying > 0) {
-    std::fprintf(stderr, "distance to set-point: mean %.2f cm, max %.2f cm (%s), %d vehicle(s) with a position set-point\n",
+    std::fprintf(stderr,
+                 "distance to set-point: mean %.2f cm, max %.2f cm (%s), %d vehicle(s) with a "
+                 "position set-point\n",
                  100 * sum / flying, 100 * worst, swarm.vehicle(worst_i).id().c_str(), flying);
   }
   if (swarm.size() <= 8) {
     for (int i = 0; i < swarm.size(); ++i) {
       const BodyState& s = swarm.state(i);
-      std::fprintf(stderr, "  %-8s x %+.4f y %+.4f z %+.4f m  status %s\n", swarm.vehicle(i).id().c_str(),
-                   s.p_W.x(), s.p_W.y(), s.p_W.z(), ToString(swarm.vehicle(i).status()));
+      std::fprintf(stderr, "  %-8s x %+.4f y %+.4f z %+.4f m  status %s\n",
+                   swarm.vehicle(i).id().c_str(), s.p_W.x(), s.p_W.y(), s.p_W.z(),
+                   ToString(swarm.vehicle(i).status()));
     }
   }
 }
@@ -84,8 +90,9 @@ int RunScenario(const RunOptions& options) {
 
     const double ticks_per_row = clock.rate_hz / log_rate_hz;
     if (std::abs(ticks_per_row - std::round(ticks_per_row)) > 1e-9 || ticks_per_row < 1) {
-      throw InputError("--log-rate " + std::to_string(log_rate_hz) + " Hz does not divide the physics rate of " +
-                       std::to_string(clock.rate_hz) + " Hz");
+      throw InputError("--log-rate " + std::to_string(log_rate_hz) +
+                       " Hz does not divide the physics rate of " + std::to_string(clock.rate_hz) +
+                       " Hz");
     }
     const Tick log_divisor = static_cast<Tick>(std::llround(ticks_per_row));
 
@@ -104,13 +111,15 @@ int RunScenario(const RunOptions& options) {
     bool temporary_log = false;
     if (log_path.empty() && !options.plot_path.empty()) {
       log_path = (std::filesystem::temp_directory_path() /
-                  ("cfswarm_" + std::to_string(::getpid()) + ".csv")).string();
+                  ("cfswarm_" + std::to_string(::getpid()) + ".csv"))
+                     .string();
       temporary_log = true;
     }
     std::unique_ptr<CsvLog> log;
     if (!log_path.empty()) log = std::make_unique<CsvLog>(log_path, swarm, logged);
     std::unique_ptr<ContactLog> contacts;
-    if (!options.contacts_path.empty()) contacts = std::make_unique<ContactLog>(options.contacts_path);
+    if (!options.contacts_path.empty())
+      contacts = std::make_unique<ContactLog>(options.contacts_path);
 
     if (!options.quiet) {
       std::fprintf(stderr, "cfswarm: %s: %d vehicle(s), %.1f s at %d Hz, %d thread(s)%s\n",
@@ -141,8 +150,8 @@ int RunScenario(const RunOptions& options) {
         const double since = std::chrono::duration<double>(now - last_report).count();
         if (since >= 1.0) {
           const double rtf = static_cast<double>(clock.tick - report_tick) / clock.rate_hz / since;
-          std::fprintf(stderr, "  t = %7.2f / %.2f s  (%3.0f%%)  real-time factor %.1fx\n", clock.seconds(),
-                       duration_s, 100.0 * clock.seconds() / duration_s, rtf);
+          std::fprintf(stderr, "  t = %7.2f / %.2f s  (%3.0f%%)  real-time factor %.1fx\n",
+                       clock.seconds(), duration_s, 100.0 * clock.seconds() / duration_s, rtf);
           last_report = now;
           report_tick = clock.tick;
         }
@@ -152,10 +161,12 @@ int RunScenario(const RunOptions& options) {
     log.reset();
     contacts.reset();
     if (!options.quiet) PrintSummary(swarm, wall_s);
-    if (!log_path.empty() && !temporary_log && !options.quiet) std::fprintf(stderr, "log: %s\n", log_path.c_str());
+    if (!log_path.empty() && !temporary_log && !options.quiet)
+      std::fprintf(stderr, "log: %s\n", log_path.c_str());
 
     if (!options.plot_path.empty()) {
-      const std::string script = (std::filesystem::path(DataDir()) / "tools" / "plot_log.py").string();
+      const std::string script =
+          (std::filesystem::path(DataDir()) / "tools" / "plot_log.py").string();
       const std::string command = ShellQuote(PythonForPlots()) + " " + ShellQuote(script) + " " +
                                   ShellQuote(log_path) + " -o " + ShellQuote(options.plot_path);
       const int rc = std::system(command.c_str());

@@ -12,12 +12,12 @@ struct RunOptions {
   std::string scenario;
   std::optional<double> duration_s;
   std::optional<std::uint64_t> seed;
-  std::optional<int> threads;          // default: the number of cores
-  std::string log_path;                // CSV log ("" : none, unless a plot needs one)
-  std::optional<double> log_rate_hz;   // default: the scenario's log.rate (100 Hz)
+  std::optional<int> threads;             // default: the number of cores
+  std::string log_path;                   // CSV log ("" : none, unless a plot needs one)
+  std::optional<double> log_rate_hz;      // default: the scenario's log.rate (100 Hz)
   std::vector<std::string> log_vehicles;  // default: the scenario's log.vehicles, else all
-  std::string contacts_path;           // CSV of contact events
-  std::string plot_path;               // PNG
+  std::string contacts_path;              // CSV of contact events
+  std::string plot_path;                  // PNG
   bool realtime = false;
   bool quiet = false;
 };

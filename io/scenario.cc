@@ -16,12 +16,14 @@ class Reader {
   explicit Reader(std::string file) : file_(std::move(file)) {}
   const std::string& file() const { return file_; }
 
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key, const std::string& msg) const {
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key,
+                         const std::string& msg) const {
     FailAt(file_, node, key, msg);
   }
 
   // Rejects keys of `map` not in `allowed`.
-  void Keys(const YAML::Node& map, const std::string& where, std::initializer_list<const char*> allowed) const {
+  void Keys(const YAML::Node& map, const std::string& where,
+            std::initializer_list<const char*> allowed) const {
     if (!map.IsMap()) Fail(map, where, "expected a map");
     for (const auto& item : map) {
       const std::string key = item.first.as<std::string>();
@@ -39,8 +41,9 @@ class Reader {
                 double hi = INFINITY) const {
     const double v = ReadNumber(file_, node, key);
     if (v < lo || v > hi) {
-      Fail(node, key, "value " + FormatNumber(v) + " is outside [" + FormatNumber(lo) + ", " +
-                          FormatNumber(hi) + "]");
+      Fail(node, key,
+           "value " + FormatNumber(v) + " is outside [" + FormatNumber(lo) + ", " +
+               FormatNumber(hi) + "]");
     }
     return v;
   }
@@ -58,7 +61,8 @@ class Reader {
 
   bool Bool(const YAML::Node& node, const std::string& key) const {
     bool b = false;
-    if (!node.IsScalar() || !YAML::convert<bool>::decode(node, b)) Fail(node, key, "expected true or false");
+    if (!node.IsScalar() || !YAML::convert<bool>::decode(node, b))
+      Fail(node, key, "expected true or false");
     return b;
   }
 
@@ -83,7 +87,8 @@ class Reader {
   std::string file_;
 };
 
-std::vector<ActionSpec> ReadActions(const Reader& r, const YAML::Node& list, const std::string& where) {
+std::vector<ActionSpec> ReadActions(const Reader& r, const YAML::Node& list,
+                                    const std::string& where) {
   std::vector<ActionSpec> actions;
   double last_t = -INFINITY;
   for (std::size_t i = 0; i < r.Sequence(list, where).size(); ++i) {
@@ -95,7 +100,8 @@ std::vector<ActionSpec> ReadActions(const Reader& r, const YAML::Node& list, con
     a.t_s = r.Number(e["t"], Reader::Join(at, "t"), 0.0);
     if (a.t_s < last_t) r.Fail(e["t"], Reader::Join(at, "t"), "set-points must be in time order");
     last_t = a.t_s;
-    const std::string action = e["action"] ? r.String(e["action"], Reader::Join(at, "action")) : "goto";
+    const std::string action =
+        e["action"] ? r.String(e["action"], Reader::Join(at, "action")) : "goto";
     if (action == "goto") {
       a.kind = ScheduledAction::Kind::kGoTo;
       if (e["pos"] && e["rel"]) r.Fail(e, at, "give either 'pos' or 'rel', not both");
@@ -105,19 +111,25 @@ std::vector<ActionSpec> ReadActions(const Reader& r, const YAML::Node& list, con
         a.p = r.Vector3(e["rel"], Reader::Join(at, "rel"));
         a.relative = true;
       } else {
-        r.Fail(e, at, "a goto set-point needs 'pos' (world) or 'rel' (x, y from the spawn point, z absolute)");
+        r.Fail(e, at,
+               "a goto set-point needs 'pos' (world) or 'rel' (x, y from the spawn point, z "
+               "absolute)");
       }
       if (e["yaw"]) a.yaw_rad = r.Number(e["yaw"], Reader::Join(at, "yaw"));
-      if (e["speed"]) r.Fail(e["speed"], Reader::Join(at, "speed"), "'speed' belongs to 'action: land'");
+      if (e["speed"])
+        r.Fail(e["speed"], Reader::Join(at, "speed"), "'speed' belongs to 'action: land'");
     } else if (action == "land" || action == "stop") {
       a.kind = action == "land" ? ScheduledAction::Kind::kLand : ScheduledAction::Kind::kStop;
-      if (e["pos"] || e["rel"] || e["yaw"]) r.Fail(e, at, "'" + action + "' takes no position or yaw");
+      if (e["pos"] || e["rel"] || e["yaw"])
+        r.Fail(e, at, "'" + action + "' takes no position or yaw");
       if (e["speed"]) {
-        if (action == "stop") r.Fail(e["speed"], Reader::Join(at, "speed"), "'stop' takes no speed");
+        if (action == "stop")
+          r.Fail(e["speed"], Reader::Join(at, "speed"), "'stop' takes no speed");
         a.land_speed_mps = r.Number(e["speed"], Reader::Join(at, "speed"), 0.01, 5.0);
       }
     } else {
-      r.Fail(e["action"], Reader::Join(at, "action"), "unknown action '" + action + "' (goto, land, stop)");
+      r.Fail(e["action"], Reader::Join(at, "action"),
+             "unknown action '" + action + "' (goto, land, stop)");
     }
     actions.push_back(a);
   }
@@ -151,13 +163,16 @@ std::vector<MotorSpeedsSpec> ReadMotorSpeeds(const Reader& r, const YAML::Node& 
     const std::string at = Reader::Index(where, i);
     r.Keys(e, at, {"t", "omega"});
     MotorSpeedsSpec m;
-    if (!e["t"] || !e["omega"]) r.Fail(e, at, "an entry needs 't' (s) and 'omega' (4 speeds, rad/s)");
+    if (!e["t"] || !e["omega"])
+      r.Fail(e, at, "an entry needs 't' (s) and 'omega' (4 speeds, rad/s)");
     m.t_s = r.Number(e["t"], Reader::Join(at, "t"), 0.0);
     if (m.t_s < last_t) r.Fail(e["t"], Reader::Join(at, "t"), "entries must be in time order");
     last_t = m.t_s;
     const YAML::Node& w = e["omega"];
-    if (!w.IsSequence() || w.size() != 4) r.Fail(w, Reader::Join(at, "omega"), "expected 4 rotor speeds");
-    for (int k = 0; k < 4; ++k) m.omega[k] = r.Number(w[k], Reader::Join(at, "omega"), 0.0, max_speed);
+    if (!w.IsSequence() || w.size() != 4)
+      r.Fail(w, Reader::Join(at, "omega"), "expected 4 rotor speeds");
+    for (int k = 0; k < 4; ++k)
+      m.omega[k] = r.Number(w[k], Reader::Join(at, "omega"), 0.0, max_speed);
     out.push_back(m);
   }
   return out;
@@ -165,8 +180,8 @@ std::vector<MotorSpeedsSpec> ReadMotorSpeeds(const Reader& r, const YAML::Node& 
 
 // The keys a vehicle and a template share.
 // Every loop rate of a vehicle must divide the physics rate; say which key does not.
-void CheckRates(const Reader& r, const YAML::Node& v, const std::string& at, const VehicleSpec& spec,
-                int physics_rate_hz) {
+void CheckRates(const Reader& r, const YAML::Node& v, const std::string& at,
+                const VehicleSpec& spec, int physics_rate_hz) {
   std::vector<std::pair<std::string, int>> rates = {{"params.imu.rate", spec.params.imu.rate_hz}};
   if (spec.controller == ControllerKind::kCrazyS) {
     rates.push_back({"controller_params.rates.position", spec.crazys.position_rate_hz});
@@ -185,57 +200,73 @@ void CheckRates(const Reader& r, const YAML::Node& v, const std::string& at, con
   }
   const double latency_ticks = spec.params.odometry.latency_s * physics_rate_hz;
   if (std::abs(latency_ticks - std::round(latency_ticks)) > 1e-9) {
-    r.Fail(v, Reader::Join(at, "params.odometry.latency"), "must be a whole number of physics ticks");
+    r.Fail(v, Reader::Join(at, "params.odometry.latency"),
+           "must be a whole number of physics ticks");
   }
 }
 
-void ReadVehicleBody(const Reader& r, const YAML::Node& v, const std::string& at, int physics_rate_hz,
-                     VehicleTemplate* out) {
+void ReadVehicleBody(const Reader& r, const YAML::Node& v, const std::string& at,
+                     int physics_rate_hz, VehicleTemplate* out) {
   VehicleSpec& spec = out->spec;
-  const std::string profile = v["profile"] ? r.String(v["profile"], Reader::Join(at, "profile")) : "crazyflie2";
+  const std::string profile =
+      v["profile"] ? r.String(v["profile"], Reader::Join(at, "profile")) : "crazyflie2";
   spec.params = LoadProfile(profile, r.file());
   if (v["params"]) ApplyYaml(r.file(), v["params"], Crazyflie2Schema(), &spec.params, "");
 
-  const std::string controller = v["controller"] ? r.String(v["controller"], Reader::Join(at, "controller")) : "crazys";
+  const std::string controller =
+      v["controller"] ? r.String(v["controller"], Reader::Join(at, "controller")) : "crazys";
   if (controller == "crazys") {
     spec.controller = ControllerKind::kCrazyS;
-    const std::string gains = v["gains"] ? r.String(v["gains"], Reader::Join(at, "gains")) : "crazys";
+    const std::string gains =
+        v["gains"] ? r.String(v["gains"], Reader::Join(at, "gains")) : "crazys";
     spec.crazys = LoadCrazySGains(gains, r.file());
-    if (v["controller_params"]) ApplyYaml(r.file(), v["controller_params"], CrazySGainsSchema(), &spec.crazys, "");
+    if (v["controller_params"])
+      ApplyYaml(r.file(), v["controller_params"], CrazySGainsSchema(), &spec.crazys, "");
   } else if (controller == "motor_speeds") {
     spec.controller = ControllerKind::kMotorSpeeds;
-    if (v["controller_params"] || v["gains"]) r.Fail(v, at, "the motor_speeds controller has no gains");
+    if (v["controller_params"] || v["gains"])
+      r.Fail(v, at, "the motor_speeds controller has no gains");
   } else {
-    r.Fail(v["controller"], Reader::Join(at, "controller"), "unknown controller '" + controller + "' (crazys, motor_speeds)");
+    r.Fail(v["controller"], Reader::Join(at, "controller"),
+           "unknown controller '" + controller + "' (crazys, motor_speeds)");
   }
 
-  const std::string estimator = v["estimator"] ? r.String(v["estimator"], Reader::Join(at, "estimator")) : "none";
+  const std::string estimator =
+      v["estimator"] ? r.String(v["estimator"], Reader::Join(at, "estimator")) : "none";
   if (estimator == "none") {
     spec.estimator = EstimatorKind::kNone;
-    if (v["estimator_params"]) r.Fail(v["estimator_params"], Reader::Join(at, "estimator_params"), "no estimator is selected");
+    if (v["estimator_params"])
+      r.Fail(v["estimator_params"], Reader::Join(at, "estimator_params"),
+             "no estimator is selected");
   } else if (estimator == "complementary") {
     spec.estimator = EstimatorKind::kComplementary;
     spec.filter = LoadFilterParams("complementary", r.file());
-    if (v["estimator_params"]) ApplyYaml(r.file(), v["estimator_params"], ComplementaryFilterSchema(), &spec.filter, "");
+    if (v["estimator_params"])
+      ApplyYaml(r.file(), v["estimator_params"], ComplementaryFilterSchema(), &spec.filter, "");
   } else {
-    r.Fail(v["estimator"], Reader::Join(at, "estimator"), "unknown estimator '" + estimator + "' (none, complementary)");
+    r.Fail(v["estimator"], Reader::Join(at, "estimator"),
+           "unknown estimator '" + estimator + "' (none, complementary)");
   }
 
   if (v["setpoints"]) out->actions = ReadActions(r, v["setpoints"], Reader::Join(at, "setpoints"));
-  if (v["disturbances"]) out->disturbances = ReadDisturbances(r, v["disturbances"], Reader::Join(at, "disturbances"));
+  if (v["disturbances"])
+    out->disturbances = ReadDisturbances(r, v["disturbances"], Reader::Join(at, "disturbances"));
   if (v["motor_speeds"]) {
     if (spec.controller != ControllerKind::kMotorSpeeds) {
-      r.Fail(v["motor_speeds"], Reader::Join(at, "motor_speeds"), "motor_speeds needs 'controller: motor_speeds'");
+      r.Fail(v["motor_speeds"], Reader::Join(at, "motor_speeds"),
+             "motor_speeds needs 'controller: motor_speeds'");
     }
-    out->motor_speeds = ReadMotorSpeeds(r, v["motor_speeds"], Reader::Join(at, "motor_speeds"), spec.params.max_rotor_speed_radps);
+    out->motor_speeds = ReadMotorSpeeds(r, v["motor_speeds"], Reader::Join(at, "motor_speeds"),
+                                        spec.params.max_rotor_speed_radps);
   }
   if (spec.controller == ControllerKind::kMotorSpeeds && !out->actions.empty()) {
-    r.Fail(v["setpoints"], Reader::Join(at, "setpoints"), "the motor_speeds controller takes no set-points");
+    r.Fail(v["setpoints"], Reader::Join(at, "setpoints"),
+           "the motor_speeds controller takes no set-points");
   }
   CheckRates(r, v, at, spec, physics_rate_hz);
 }
 
-#define CFSWARM_VEHICLE_KEYS \
+#define CFSWARM_VEHICLE_KEYS                                                    \
   "profile", "params", "controller", "gains", "controller_params", "estimator", \
       "estimator_params", "setpoints", "disturbances", "motor_speeds"
 
@@ -252,24 +283,32 @@ FormationSpec ReadFormation(const Reader& r, const YAML::Node& f, const std::str
   r.Keys(f, at, {"type", "count", "columns", "spacing", "radius", "origin", "yaw"});
   FormationSpec spec;
   const std::string type = f["type"] ? r.String(f["type"], Reader::Join(at, "type")) : "grid";
-  if (type == "grid") spec.type = FormationSpec::Type::kGrid;
-  else if (type == "line") spec.type = FormationSpec::Type::kLine;
-  else if (type == "circle") spec.type = FormationSpec::Type::kCircle;
-  else r.Fail(f["type"], Reader::Join(at, "type"), "unknown formation '" + type + "' (grid, line, circle)");
+  if (type == "grid")
+    spec.type = FormationSpec::Type::kGrid;
+  else if (type == "line")
+    spec.type = FormationSpec::Type::kLine;
+  else if (type == "circle")
+    spec.type = FormationSpec::Type::kCircle;
+  else
+    r.Fail(f["type"], Reader::Join(at, "type"),
+           "unknown formation '" + type + "' (grid, line, circle)");
   if (!f["count"]) r.Fail(f, at, "missing key 'count'");
   spec.count = r.Integer(f["count"], Reader::Join(at, "count"), 1, 1000000);
   if (f["columns"]) {
-    if (spec.type != FormationSpec::Type::kGrid) r.Fail(f["columns"], Reader::Join(at, "columns"), "only a grid has columns");
+    if (spec.type != FormationSpec::Type::kGrid)
+      r.Fail(f["columns"], Reader::Join(at, "columns"), "only a grid has columns");
     spec.columns = r.Integer(f["columns"], Reader::Join(at, "columns"), 1, 1000000);
   }
   if (f["spacing"]) spec.spacing_m = r.Number(f["spacing"], Reader::Join(at, "spacing"), 0.0);
   if (f["radius"]) {
-    if (spec.type != FormationSpec::Type::kCircle) r.Fail(f["radius"], Reader::Join(at, "radius"), "only a circle has a radius");
+    if (spec.type != FormationSpec::Type::kCircle)
+      r.Fail(f["radius"], Reader::Join(at, "radius"), "only a circle has a radius");
     spec.radius_m = r.Number(f["radius"], Reader::Join(at, "radius"), 0.0);
   }
   if (spec.count > 1 && spec.spacing_m <= 0 && spec.radius_m <= 0) {
-    r.Fail(f, at, "a formation of more than one vehicle needs a positive 'spacing'" +
-                      std::string(spec.type == FormationSpec::Type::kCircle ? " or 'radius'" : ""));
+    r.Fail(f, at,
+           "a formation of more than one vehicle needs a positive 'spacing'" +
+               std::string(spec.type == FormationSpec::Type::kCircle ? " or 'radius'" : ""));
   }
   if (f["origin"]) spec.origin_W = r.Vector3(f["origin"], Reader::Join(at, "origin"));
   if (f["yaw"]) spec.yaw_rad = r.Number(f["yaw"], Reader::Join(at, "yaw"));
@@ -314,9 +353,9 @@ std::vector<VehicleSpec> ExpandGroup(const VehicleGroup& group, int physics_rate
   std::vector<VehicleSpec> specs;
   specs.reserve(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
-    specs.push_back(Instantiate(group.vehicle, group.id_prefix + std::to_string(group.first_index + i),
-                                points[i], group.formation.yaw_rad, group.stagger_s * i,
-                                physics_rate_hz));
+    specs.push_back(Instantiate(group.vehicle,
+                                group.id_prefix + std::to_string(group.first_index + i), points[i],
+                                group.formation.yaw_rad, group.stagger_s * i, physics_rate_hz));
   }
   return specs;
 }
@@ -325,14 +364,21 @@ Scenario LoadScenario(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path);
   Reader r(path);
   if (!root.IsMap()) FailFile(path, "expected a scenario (a map with 'vehicles' or 'swarms')");
-  r.Keys(root, "", {"duration", "seed", "physics_rate", "world", "crash", "log", "vehicles", "swarms"});
+  r.Keys(root, "",
+         {"duration", "seed", "physics_rate", "physics_partitions", "world", "crash", "log",
+          "vehicles", "swarms"});
   Scenario scenario;
   scenario.file = path;
   SwarmConfig& config = scenario.swarm;
   if (root["duration"]) scenario.duration_s = r.Number(root["duration"], "duration", 0.0, 1e7);
-  if (root["seed"]) config.seed = static_cast<std::uint64_t>(r.Number(root["seed"], "seed", 0, 9.0e15));
-  if (root["physics_rate"]) config.physics_rate_hz = r.Integer(root["physics_rate"], "physics_rate", 1, 100000);
+  if (root["seed"])
+    config.seed = static_cast<std::uint64_t>(r.Number(root["seed"], "seed", 0, 9.0e15));
+  if (root["physics_rate"])
+    config.physics_rate_hz = r.Integer(root["physics_rate"], "physics_rate", 1, 100000);
 
+  if (root["physics_partitions"]) {
+    config.physics_partitions = r.Integer(root["physics_partitions"], "physics_partitions", 1, 64);
+  }
   if (const YAML::Node w = root["world"]) {
     r.Keys(w, "world", {"gravity", "ground", "wind"});
     if (w["gravity"]) config.world.physics.gravity_W = r.Vector3(w["gravity"], "world.gravity");
@@ -343,11 +389,16 @@ Scenario LoadScenario(const std::string& path) {
     r.Keys(c, "crash", {"policy", "ground_speed"});
     if (c["policy"]) {
       const std::string policy = r.String(c["policy"], "crash.policy");
-      if (policy == "motors_off") config.crash.motors_off = true;
-      else if (policy == "keep_flying") config.crash.motors_off = false;
-      else r.Fail(c["policy"], "crash.policy", "unknown policy '" + policy + "' (keep_flying, motors_off)");
+      if (policy == "motors_off")
+        config.crash.motors_off = true;
+      else if (policy == "keep_flying")
+        config.crash.motors_off = false;
+      else
+        r.Fail(c["policy"], "crash.policy",
+               "unknown policy '" + policy + "' (keep_flying, motors_off)");
     }
-    if (c["ground_speed"]) config.crash.ground_speed_mps = r.Number(c["ground_speed"], "crash.ground_speed", 0.0);
+    if (c["ground_speed"])
+      config.crash.ground_speed_mps = r.Number(c["ground_speed"], "crash.ground_speed", 0.0);
   }
   if (const YAML::Node l = root["log"]) {
     r.Keys(l, "log", {"rate", "vehicles"});
@@ -371,7 +422,8 @@ Scenario LoadScenario(const std::string& path) {
       Eigen::Vector3d spawn = Eigen::Vector3d(0, 0, vehicle.spec.params.body_size_m.z() / 2);
       double yaw = 0;
       if (v["spawn"]) ReadSpawn(r, v["spawn"], Reader::Join(at, "spawn"), &spawn, &yaw);
-      config.vehicles.push_back(Instantiate(vehicle, r.String(v["id"], Reader::Join(at, "id")), spawn, yaw, 0.0, rate));
+      config.vehicles.push_back(
+          Instantiate(vehicle, r.String(v["id"], Reader::Join(at, "id")), spawn, yaw, 0.0, rate));
     }
   }
   if (const YAML::Node list = root["swarms"]) {
@@ -381,7 +433,9 @@ Scenario LoadScenario(const std::string& path) {
       r.Keys(s, at, {"id_prefix", "first_index", "formation", "stagger", "template"});
       VehicleGroup group;
       if (s["id_prefix"]) group.id_prefix = r.String(s["id_prefix"], Reader::Join(at, "id_prefix"));
-      if (s["first_index"]) group.first_index = r.Integer(s["first_index"], Reader::Join(at, "first_index"), 0, 1000000000);
+      if (s["first_index"])
+        group.first_index =
+            r.Integer(s["first_index"], Reader::Join(at, "first_index"), 0, 1000000000);
       if (!s["formation"]) r.Fail(s, at, "missing key 'formation'");
       group.formation = ReadFormation(r, s["formation"], Reader::Join(at, "formation"));
       if (s["stagger"]) group.stagger_s = r.Number(s["stagger"], Reader::Join(at, "stagger"), 0.0);
@@ -401,7 +455,8 @@ Scenario LoadScenario(const std::string& path) {
       scenario.groups.push_back(std::move(group));
     }
   }
-  if (config.vehicles.empty()) FailFile(path, "the scenario has no vehicles (give 'vehicles' or 'swarms')");
+  if (config.vehicles.empty())
+    FailFile(path, "the scenario has no vehicles (give 'vehicles' or 'swarms')");
   std::set<std::string> ids;
   for (const VehicleSpec& spec : config.vehicles) {
     if (!ids.insert(spec.id).second) FailFile(path, "two vehicles have the id '" + spec.id + "'");

@@ -44,10 +44,10 @@ struct VehicleTemplate {
 
 struct VehicleGroup {
   std::string id_prefix = "cf";
-  int first_index = 1;         // ids are id_prefix + (first_index + i)
+  int first_index = 1;  // ids are id_prefix + (first_index + i)
   VehicleTemplate vehicle;
   FormationSpec formation;
-  double stagger_s = 0;        // vehicle i's schedule is delayed by i * stagger_s
+  double stagger_s = 0;  // vehicle i's schedule is delayed by i * stagger_s
 };
 
 struct LogOptions {

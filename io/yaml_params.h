@@ -46,7 +46,8 @@ void ApplyYaml(const std::string& file, const YAML::Node& map, const ParamSchema
       if (!value.IsScalar()) FailAt(file, value, key, "expected a single value");
       if (std::string(field->unit) == "bool") {
         bool b = false;
-        if (!YAML::convert<bool>::decode(value, b)) FailAt(file, value, key, "expected true or false");
+        if (!YAML::convert<bool>::decode(value, b))
+          FailAt(file, value, key, "expected true or false");
         values[0] = b ? 1.0 : 0.0;
       } else {
         values[0] = ReadNumber(file, value, key);

@@ -32,9 +32,10 @@ std::vector<Eigen::Vector3d> MakeFormation(const FormationSpec& spec) {
   points.reserve(spec.count);
   switch (spec.type) {
     case FormationSpec::Type::kGrid: {
-      const int columns = spec.columns > 0
-                              ? spec.columns
-                              : static_cast<int>(std::ceil(std::sqrt(static_cast<double>(spec.count))));
+      const int columns =
+          spec.columns > 0
+              ? spec.columns
+              : static_cast<int>(std::ceil(std::sqrt(static_cast<double>(spec.count))));
       for (int i = 0; i < spec.count; ++i) {
         points.push_back(place((i % columns) * spec.spacing_m, (i / columns) * spec.spacing_m));
       }

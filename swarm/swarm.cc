@@ -12,8 +12,7 @@ using SteadyClock = std::chrono::steady_clock;
 double Seconds(SteadyClock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 bool Finite(const BodyState& s) {
-  return s.p_W.allFinite() && s.v_W.allFinite() && s.w_B.allFinite() &&
-         s.q_WB.coeffs().allFinite();
+  return s.p_W.allFinite() && s.v_W.allFinite() && s.w_B.allFinite() && s.q_WB.coeffs().allFinite();
 }
 
 }  // namespace
@@ -46,8 +45,7 @@ bool NaturalLess(const std::string& a, const std::string& b) {
   return a.size() - i < b.size() - j;
 }
 
-Swarm::Swarm(SwarmConfig config, int num_threads)
-    : config_(std::move(config)), pool_(num_threads) {
+Swarm::Swarm(SwarmConfig config, int num_threads) : config_(std::move(config)), pool_(num_threads) {
   clock_.rate_hz = config_.physics_rate_hz;
   clock_.tick = 0;
   auto& specs = config_.vehicles;
@@ -58,8 +56,20 @@ Swarm::Swarm(SwarmConfig config, int num_threads)
       throw std::invalid_argument("two vehicles have the id '" + specs[i].id + "'");
     }
   }
-  world_ = std::make_unique<BulletWorld>(config_.world.physics, clock_.dt_s());
   const std::size_t n = specs.size();
+  const int partitions = config_.physics_partitions > 0
+                             ? config_.physics_partitions
+                             : std::clamp(static_cast<int>(n / 400), 1, 8);
+  std::vector<Eigen::Vector3d> spawn;
+  std::vector<BodyState> spawn_states(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    spawn.push_back(specs[i].spawn_p_W);
+    spawn_states[i].p_W = specs[i].spawn_p_W;
+  }
+  partitioner_ = std::make_unique<Partitioner>(partitions, spawn);
+  partitioner_->Assign(spawn_states, {}, &partition_);
+  world_ = std::make_unique<BulletWorld>(config_.world.physics, clock_.dt_s(),
+                                         partitioner_->num_partitions());
   vehicles_.reserve(n);
   physics_.reserve(n);
   for (auto& b : truth_) b.resize(n);
@@ -73,11 +83,12 @@ Swarm::Swarm(SwarmConfig config, int num_threads)
     BodySpec body = vehicles_.back()->body_spec();
     body.p_W = spec.spawn_p_W;
     body.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(spec.spawn_yaw_rad, Eigen::Vector3d::UnitZ()));
-    const int index = world_->AddBody(body);
+    const int index = world_->AddBody(body, partition_[i]);
     truth_[0][i] = world_->State(index);
   }
   num_chunks_ = static_cast<int>((n + chunk_size_ - 1) / chunk_size_);
   stack_cpu_s_.assign(pool_.size(), 0.0);
+  physics_cpu_s_.assign(pool_.size(), 0.0);
 }
 
 Swarm::~Swarm() = default;
@@ -89,22 +100,20 @@ int Swarm::IndexOf(const std::string& id) const {
   return -1;
 }
 
-void Swarm::PhysicsStage(Tick tick, int cur, int nxt) {
-  const auto start = timing_ ? SteadyClock::now() : SteadyClock::time_point();
-  const int n = size();
+void Swarm::PhysicsStage(int partition, Tick tick, int cur, int nxt) {
+  const std::vector<int>& members = world_->members(partition);
   const std::vector<BodyState>& truth = truth_[cur];
-  for (int i = 0; i < n; ++i) {
+  for (int i : members) {
     Eigen::Vector3d f_W, tau_W;
     physics_[i].BodyWrench(truth[i], tick, omega_[cur][i], config_.world.wind_W, &f_W, &tau_W);
     world_->SetWrench(i, f_W, tau_W);
   }
-  world_->Step();
+  world_->StepPartition(partition);
   std::vector<BodyState>& next = truth_[nxt];
-  for (int i = 0; i < n; ++i) {
+  for (int i : members) {
     next[i] = world_->State(i);
     non_finite_[i] = Finite(next[i]) ? 0 : 1;
   }
-  if (timing_) times_.physics_cpu_s += Seconds(SteadyClock::now() - start);
 }
 
 void Swarm::VehicleStage(Tick tick, int cur, int nxt, int thread) {
@@ -154,20 +163,40 @@ void Swarm::ContactStage() {
   std::swap(touching_, touching_next_);
 }
 
+void Swarm::Repartition() {
+  partitioner_->Assign(truth_[Parity()], partition_, &next_partition_of_);
+  for (int i = 0; i < size(); ++i) {
+    if (next_partition_of_[i] != partition_[i]) {
+      world_->MoveBody(i, next_partition_of_[i]);
+      partition_[i] = next_partition_of_[i];
+    }
+  }
+}
+
 void Swarm::Step() {
   const auto start = timing_ ? SteadyClock::now() : SteadyClock::time_point();
   const Tick tick = clock_.tick;
   const int cur = Parity();
   const int nxt = cur ^ 1;
   next_chunk_.store(0, std::memory_order_relaxed);
-  // Thread 0 runs the physics step, then joins the others on the vehicle stacks.
+  next_partition_.store(0, std::memory_order_relaxed);
+  // Every thread first takes physics partitions while any are left, then vehicle chunks.
   auto work = [&](int thread) {
-    if (thread == 0) PhysicsStage(tick, cur, nxt);
+    const auto physics_start = timing_ ? SteadyClock::now() : SteadyClock::time_point();
+    bool stepped = false;
+    for (;;) {
+      const int p = next_partition_.fetch_add(1, std::memory_order_relaxed);
+      if (p >= world_->num_partitions()) break;
+      PhysicsStage(p, tick, cur, nxt);
+      stepped = true;
+    }
+    if (timing_ && stepped) physics_cpu_s_[thread] += Seconds(SteadyClock::now() - physics_start);
     VehicleStage(tick, cur, nxt, thread);
   };
   pool_.Run(work);
 
   const auto serial_start = timing_ ? SteadyClock::now() : SteadyClock::time_point();
+  world_->GatherContacts();
   ContactStage();
   for (int i = 0; i < size(); ++i) {
     if (non_finite_[i] && vehicles_[i]->status() != VehicleStatus::kNonFinite) {
@@ -179,12 +208,17 @@ void Swarm::Step() {
     }
   }
   ++clock_.tick;
+  if (world_->num_partitions() > 1) Repartition();
   if (timing_) {
     const auto end = SteadyClock::now();
     times_.serial_s += Seconds(end - serial_start);
     times_.wall_s += Seconds(end - start);
     times_.stack_cpu_s = 0;
-    for (double s : stack_cpu_s_) times_.stack_cpu_s += s;
+    times_.physics_cpu_s = 0;
+    for (int t = 0; t < pool_.size(); ++t) {
+      times_.stack_cpu_s += stack_cpu_s_[t];
+      times_.physics_cpu_s += physics_cpu_s_[t];
+    }
   }
 }
 

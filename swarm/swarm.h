@@ -15,6 +15,7 @@
 
 #include "engine/bullet_world.h"
 #include "engine/clock.h"
+#include "swarm/partitioner.h"
 #include "swarm/thread_pool.h"
 #include "vehicles/vehicle.h"
 #include "worlds/world_spec.h"
@@ -30,6 +31,9 @@ struct CrashPolicy {
 
 struct SwarmConfig {
   int physics_rate_hz = 1000;
+  // Independent Bullet partitions stepped in parallel (swarm/partitioner.h); 0: one per 400
+  // vehicles, at most 8. A property of the scenario, never of the thread count.
+  int physics_partitions = 0;
   std::uint64_t seed = 1;
   WorldSpec world;
   CrashPolicy crash;
@@ -38,8 +42,8 @@ struct SwarmConfig {
 
 // A pair of bodies that started touching during the last step.
 struct ContactEvent {
-  Tick tick = 0;          // the tick at the end of the step
-  int vehicle_a = 0;      // vehicle index, or ContactPair::kGround
+  Tick tick = 0;      // the tick at the end of the step
+  int vehicle_a = 0;  // vehicle index, or ContactPair::kGround
   int vehicle_b = 0;
   double impulse_Ns = 0;  // normal impulse of the first step of contact
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
@@ -67,6 +71,8 @@ class Swarm {
   const Clock& clock() const { return clock_; }
   int size() const { return static_cast<int>(vehicles_.size()); }
   int threads() const { return pool_.size(); }
+  int partitions() const { return world_->num_partitions(); }
+  int partition_of(int i) const { return world_->partition_of(i); }
   const Vehicle& vehicle(int i) const { return *vehicles_[i]; }
   int IndexOf(const std::string& id) const;  // -1 when unknown
   // The true state and rotor speeds at the current tick.
@@ -85,9 +91,10 @@ class Swarm {
 
  private:
   int Parity() const { return static_cast<int>(clock_.tick & 1); }
-  void PhysicsStage(Tick tick, int cur, int nxt);
+  void PhysicsStage(int partition, Tick tick, int cur, int nxt);
   void VehicleStage(Tick tick, int cur, int nxt, int thread);
   void ContactStage();
+  void Repartition();
 
   SwarmConfig config_;
   Clock clock_;
@@ -103,7 +110,12 @@ class Swarm {
   int chunk_size_ = 32;
   int num_chunks_ = 0;
   std::atomic<int> next_chunk_{0};
-  std::vector<double> stack_cpu_s_;  // per thread
+  std::atomic<int> next_partition_{0};
+  std::unique_ptr<Partitioner> partitioner_;
+  std::vector<int> partition_;  // of each vehicle, as the world has it
+  std::vector<int> next_partition_of_;
+  std::vector<double> stack_cpu_s_;    // per thread
+  std::vector<double> physics_cpu_s_;  // per thread
 
   std::vector<std::pair<int, int>> touching_;  // pairs in contact after the previous step
   std::vector<std::pair<int, int>> touching_next_;

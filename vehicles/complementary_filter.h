@@ -6,9 +6,9 @@
 namespace cfswarm {
 
 struct ComplementaryFilterParams {
-  double two_kp = 0.0;      // proportional gain 2 Kp, 1/s
-  double two_ki = 0.0;      // integral gain 2 Ki, 1/s^2
-  int rate_hz = 0;          // update rate; must divide the physics rate
+  double two_kp = 0.0;          // proportional gain 2 Kp, 1/s
+  double two_ki = 0.0;          // integral gain 2 Ki, 1/s^2
+  int rate_hz = 0;              // update rate; must divide the physics rate
   bool calibrate_gyro = false;  // estimate the gyro bias at rest before take-off
   double calibration_s = 0.0;   // length of the at-rest window used for the bias
 };
@@ -22,7 +22,10 @@ class ComplementaryFilter {
 
   const Eigen::Quaterniond& q_WB() const { return q_WB_; }
   const Eigen::Vector3d& integral() const { return integral_; }
-  void Reset(const Eigen::Quaterniond& q_WB) { q_WB_ = q_WB; integral_.setZero(); }
+  void Reset(const Eigen::Quaterniond& q_WB) {
+    q_WB_ = q_WB;
+    integral_.setZero();
+  }
 
  private:
   ComplementaryFilterParams params_;

@@ -15,7 +15,8 @@ class Controller {
   virtual ~Controller() = default;
   // Rotor speed commands (rad/s) for this tick. Called once per physics tick; each inner loop
   // decides from the tick whether it is due.
-  virtual RotorSpeeds Update(const Setpoint& setpoint, const StateEstimate& estimate, Tick tick) = 0;
+  virtual RotorSpeeds Update(const Setpoint& setpoint, const StateEstimate& estimate,
+                             Tick tick) = 0;
   // The controller's command signals, for logs (names fixed per controller type).
   virtual std::span<const char* const> TelemetryNames() const = 0;
   virtual void Telemetry(double* out) const = 0;

@@ -1,5 +1,6 @@
 // Crazyflie 2.0 parameters: plain data, loaded once from a profile file and then const.
-// The values live in vehicles/profiles/*.yaml; the schema (units, ranges) lives in params_schema.cc.
+// The values live in vehicles/profiles/*.yaml; the schema (units, ranges) lives in
+// params_schema.cc.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -27,17 +28,17 @@ struct OdometryParams {
   double velocity_sigma_mps = 0.0;
   double attitude_sigma_rad = 0.0;  // per axis, small-angle rotation noise
   double rate_sigma_radps = 0.0;
-  double latency_s = 0.0;           // a whole number of physics ticks
+  double latency_s = 0.0;  // a whole number of physics ticks
 };
 
 struct Crazyflie2Params {
   double mass_kg = 0.0;
   Eigen::Vector3d inertia_kgm2 = Eigen::Vector3d::Zero();  // principal moments, body frame
-  double arm_length_m = 0.0;          // CoG to rotor axis; rotors at +-45 degrees
-  double rotor_height_m = 0.0;        // rotor plane above the CoG
+  double arm_length_m = 0.0;    // CoG to rotor axis; rotors at +-45 degrees
+  double rotor_height_m = 0.0;  // rotor plane above the CoG
   double rotor_radius_m = 0.0;
-  double thrust_constant = 0.0;       // C_T, N/(rad/s)^2
-  double moment_constant_m = 0.0;     // C_M: yaw reaction torque = C_M * thrust, m
+  double thrust_constant = 0.0;             // C_T, N/(rad/s)^2
+  double moment_constant_m = 0.0;           // C_M: yaw reaction torque = C_M * thrust, m
   double rotor_drag_coefficient = 0.0;      // C_D, N/((rad/s)(m/s))
   double rolling_moment_coefficient = 0.0;  // C_R, N m/((rad/s)(m/s))
   double time_constant_up_s = 0.0;

@@ -34,8 +34,10 @@ double PwmToSpeed(const CrazySGains& gains, double pwm) {
 
 CrazySController::CrazySController(const CrazySGains& gains, int physics_rate_hz)
     : gains_(gains),
-      position_divisor_(Schedule::Divisor("crazys.position", gains.position_rate_hz, physics_rate_hz)),
-      attitude_divisor_(Schedule::Divisor("crazys.attitude", gains.attitude_rate_hz, physics_rate_hz)),
+      position_divisor_(
+          Schedule::Divisor("crazys.position", gains.position_rate_hz, physics_rate_hz)),
+      attitude_divisor_(
+          Schedule::Divisor("crazys.attitude", gains.attitude_rate_hz, physics_rate_hz)),
       rate_divisor_(Schedule::Divisor("crazys.rate", gains.rate_rate_hz, physics_rate_hz)),
       position_dt_s_(1.0 / gains.position_rate_hz),
       attitude_dt_s_(1.0 / gains.attitude_rate_hz),
@@ -100,7 +102,8 @@ void CrazySController::RateLoop(const StateEstimate& estimate) {
 
 RotorSpeeds CrazySController::Update(const Setpoint& setpoint, const StateEstimate& estimate,
                                      Tick tick) {
-  // Before the first set-point, and on an idle set-point, the motors are off and nothing integrates.
+  // Before the first set-point, and on an idle set-point, the motors are off and nothing
+  // integrates.
   if (setpoint.kind != SetpointKind::kPosition) {
     state_ = State{};
     return {0.0, 0.0, 0.0, 0.0};
@@ -112,7 +115,8 @@ RotorSpeeds CrazySController::Update(const Setpoint& setpoint, const StateEstima
   if (arming || tick % attitude_divisor_ == 0) AttitudeLoop(estimate);
   if (arming || tick % rate_divisor_ == 0) RateLoop(estimate);
 
-  const auto pwm = MixPwm(state_.thrust_pwm, state_.delta_roll, state_.delta_pitch, state_.delta_yaw);
+  const auto pwm =
+      MixPwm(state_.thrust_pwm, state_.delta_roll, state_.delta_pitch, state_.delta_yaw);
   return {PwmToSpeed(gains_, pwm[0]), PwmToSpeed(gains_, pwm[1]), PwmToSpeed(gains_, pwm[2]),
           PwmToSpeed(gains_, pwm[3])};
 }

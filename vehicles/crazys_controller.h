@@ -16,13 +16,13 @@ struct CrazySGains {
   int rate_rate_hz = 0;
   // Altitude: delta omega (PWM units) = kp e_z + I_z - kd z_dot.
   double kp_z = 0, ki_z = 0, kd_z = 0;
-  double hover_pwm = 0;        // feed-forward Omega, PWM units
-  double delta_pwm_min = 0;    // altitude loop output limits, PWM units
+  double hover_pwm = 0;      // feed-forward Omega, PWM units
+  double delta_pwm_min = 0;  // altitude loop output limits, PWM units
   double delta_pwm_max = 0;
   // Horizontal: attitude set-points from body-frame velocity errors.
   double kp_pitch = 0, ki_pitch = 0, kp_roll = 0, ki_roll = 0;
   double max_tilt_rad = 0;
-  double kp_yaw = 0;           // yaw error (rad) to yaw rate command, 1/s
+  double kp_yaw = 0;  // yaw error (rad) to yaw rate command, 1/s
   double max_yaw_rate_radps = 0;
   // Attitude loop: angle error (rad) to rate command.
   double kp_p = 0, ki_p = 0, kp_q = 0, ki_q = 0;

@@ -35,7 +35,8 @@ class ImuChannel {
 class Imu {
  public:
   // sample_dt_s is the IMU's own sample period; seeds come from the vehicle's streams.
-  Imu(const ImuParams& params, double sample_dt_s, std::uint64_t gyro_seed, std::uint64_t accel_seed);
+  Imu(const ImuParams& params, double sample_dt_s, std::uint64_t gyro_seed,
+      std::uint64_t accel_seed);
 
   // w_B: true body rate; specific_force_B = R_WB^T (a_W - g_W).
   ImuSample Sample(const Eigen::Vector3d& w_B, const Eigen::Vector3d& specific_force_B) {

@@ -8,8 +8,8 @@
 namespace cfswarm {
 
 struct TimedRotorSpeeds {
-  Tick tick = 0;         // from this tick on, until the next entry
-  RotorSpeeds omega{};   // rad/s
+  Tick tick = 0;        // from this tick on, until the next entry
+  RotorSpeeds omega{};  // rad/s
 };
 
 class MotorSpeedsController final : public Controller {

@@ -31,8 +31,9 @@ BodyState Odometry::Measure(const BodyState& truth) {
   out.v_W += noise3(params_.velocity_sigma_mps);
   const Eigen::Vector3d rotation = noise3(params_.attitude_sigma_rad);
   if (rotation.norm() > 0) {
-    out.q_WB = (out.q_WB * Eigen::Quaterniond(Eigen::AngleAxisd(rotation.norm(), rotation.normalized())))
-                   .normalized();
+    out.q_WB =
+        (out.q_WB * Eigen::Quaterniond(Eigen::AngleAxisd(rotation.norm(), rotation.normalized())))
+            .normalized();
   }
   out.w_B += noise3(params_.rate_sigma_radps);
   return out;

@@ -1,5 +1,5 @@
-// Parameters are data with a schema: every field has a key, a unit, a range and at most one default.
-// The schema is plain data next to the struct it describes; io/ reads YAML through it.
+// Parameters are data with a schema: every field has a key, a unit, a range and at most one
+// default. The schema is plain data next to the struct it describes; io/ reads YAML through it.
 #pragma once
 
 #include <cmath>
@@ -11,9 +11,9 @@ namespace cfswarm {
 
 template <class T>
 struct ParamField {
-  const char* key;       // dotted path in the file, e.g. "imu.gyro.noise_density"
-  const char* unit;      // "-" for dimensionless
-  double min;            // inclusive range, checked for every element
+  const char* key;   // dotted path in the file, e.g. "imu.gyro.noise_density"
+  const char* unit;  // "-" for dimensionless
+  double min;        // inclusive range, checked for every element
   double max;
   int count;             // 1 for a scalar, 3 for a vector
   bool integer;          // the value must be a whole number
@@ -57,39 +57,39 @@ std::vector<std::string> MissingKeys(const ParamSchema<T>& schema, const T& para
 }  // namespace cfswarm
 
 // Field helpers: CFSWARM_PARAM(Type, "key", member.path, unit, min, max, default)
-#define CFSWARM_PARAM(T, key, member, unit, lo, hi, def)                                \
-  ::cfswarm::ParamField<T> {                                                            \
-    key, unit, lo, hi, 1, false, def,                                                   \
+#define CFSWARM_PARAM(T, key, member, unit, lo, hi, def)                                 \
+  ::cfswarm::ParamField<T> {                                                             \
+    key, unit, lo, hi, 1, false, def,                                                    \
         [](T& p, const double* v) { p.member = static_cast<decltype(p.member)>(v[0]); }, \
-        [](const T& p, double* v) { v[0] = static_cast<double>(p.member); }             \
+        [](const T& p, double* v) { v[0] = static_cast<double>(p.member); }              \
   }
 // Integer fields keep "required and unset" as the type's lowest value.
-#define CFSWARM_PARAM_INT(T, key, member, unit, lo, hi, def)                                   \
-  ::cfswarm::ParamField<T> {                                                                   \
-    key, unit, lo, hi, 1, true, def,                                                           \
-        [](T& p, const double* v) {                                                            \
-          using I = decltype(p.member);                                                        \
-          p.member = std::isnan(v[0]) ? std::numeric_limits<I>::min()                          \
-                                      : static_cast<I>(std::llround(v[0]));                    \
-        },                                                                                     \
-        [](const T& p, double* v) {                                                            \
-          using I = decltype(p.member);                                                        \
-          v[0] = p.member == std::numeric_limits<I>::min() ? ::cfswarm::kRequired              \
-                                                           : static_cast<double>(p.member);    \
-        }                                                                                      \
+#define CFSWARM_PARAM_INT(T, key, member, unit, lo, hi, def)                                \
+  ::cfswarm::ParamField<T> {                                                                \
+    key, unit, lo, hi, 1, true, def,                                                        \
+        [](T& p, const double* v) {                                                         \
+          using I = decltype(p.member);                                                     \
+          p.member = std::isnan(v[0]) ? std::numeric_limits<I>::min()                       \
+                                      : static_cast<I>(std::llround(v[0]));                 \
+        },                                                                                  \
+        [](const T& p, double* v) {                                                         \
+          using I = decltype(p.member);                                                     \
+          v[0] = p.member == std::numeric_limits<I>::min() ? ::cfswarm::kRequired           \
+                                                           : static_cast<double>(p.member); \
+        }                                                                                   \
   }
-#define CFSWARM_PARAM_VEC3(T, key, member, unit, lo, hi, def)                          \
-  ::cfswarm::ParamField<T> {                                                           \
-    key, unit, lo, hi, 3, false, def,                                                  \
-        [](T& p, const double* v) { p.member = Eigen::Vector3d(v[0], v[1], v[2]); },   \
-        [](const T& p, double* v) {                                                    \
-          for (int i = 0; i < 3; ++i) v[i] = p.member[i];                              \
-        }                                                                              \
+#define CFSWARM_PARAM_VEC3(T, key, member, unit, lo, hi, def)                        \
+  ::cfswarm::ParamField<T> {                                                         \
+    key, unit, lo, hi, 3, false, def,                                                \
+        [](T& p, const double* v) { p.member = Eigen::Vector3d(v[0], v[1], v[2]); }, \
+        [](const T& p, double* v) {                                                  \
+          for (int i = 0; i < 3; ++i) v[i] = p.member[i];                            \
+        }                                                                            \
   }
 // Booleans read as 0 or 1 and always have a default.
-#define CFSWARM_PARAM_BOOL(T, key, member, def)                               \
-  ::cfswarm::ParamField<T> {                                                  \
-    key, "bool", 0.0, 1.0, 1, true, def,                                      \
+#define CFSWARM_PARAM_BOOL(T, key, member, def)                                   \
+  ::cfswarm::ParamField<T> {                                                      \
+    key, "bool", 0.0, 1.0, 1, true, def,                                          \
         [](T& p, const double* v) { p.member = !std::isnan(v[0]) && v[0] != 0; }, \
-        [](const T& p, double* v) { v[0] = p.member ? 1.0 : 0.0; }            \
+        [](const T& p, double* v) { v[0] = p.member ? 1.0 : 0.0; }                \
   }

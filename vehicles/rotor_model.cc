@@ -25,7 +25,8 @@ Wrench RotorModel::Forces(const RotorSpeeds& omega, const Eigen::Vector3d& v_air
     // Air velocity of the hub, projected onto the rotor plane (body x-y).
     Eigen::Vector3d v_hub_B = v_air_B + w_B.cross(p_B);
     v_hub_B.z() = 0.0;
-    const Eigen::Vector3d f_B = Eigen::Vector3d(0.0, 0.0, thrust) - speed * drag_coefficient_ * v_hub_B;
+    const Eigen::Vector3d f_B =
+        Eigen::Vector3d(0.0, 0.0, thrust) - speed * drag_coefficient_ * v_hub_B;
     wrench.f_B += f_B;
     wrench.tau_B += p_B.cross(f_B);
     wrench.tau_B.z() -= layout_.spin[i] * moment_constant_m_ * thrust;

@@ -22,8 +22,8 @@ struct ScheduledAction {
 };
 
 struct LandingParams {
-  double ground_z_m = 0.0;    // CoG height when resting on the ground
-  double cutoff_m = 0.03;     // motors off once the estimate is this close above ground_z_m
+  double ground_z_m = 0.0;  // CoG height when resting on the ground
+  double cutoff_m = 0.03;   // motors off once the estimate is this close above ground_z_m
 };
 
 class SetpointSchedule {

@@ -10,17 +10,22 @@ namespace cfswarm {
 
 const char* ToString(SetpointKind kind) {
   switch (kind) {
-    case SetpointKind::kIdle: return "idle";
-    case SetpointKind::kPosition: return "position";
+    case SetpointKind::kIdle:
+      return "idle";
+    case SetpointKind::kPosition:
+      return "position";
   }
   return "?";
 }
 
 const char* ToString(VehicleStatus status) {
   switch (status) {
-    case VehicleStatus::kOk: return "ok";
-    case VehicleStatus::kCrashed: return "crashed";
-    case VehicleStatus::kNonFinite: return "non_finite";
+    case VehicleStatus::kOk:
+      return "ok";
+    case VehicleStatus::kCrashed:
+      return "crashed";
+    case VehicleStatus::kNonFinite:
+      return "non_finite";
   }
   return "?";
 }
@@ -46,13 +51,13 @@ Vehicle::Vehicle(const VehicleSpec& spec, int physics_rate_hz, std::uint64_t run
       dt_s_(1.0 / physics_rate_hz),
       gravity_W_(gravity_W),
       rotors_(spec.params, dt_s_),
-      imu_(spec.params.imu,
-           1.0 / spec.params.imu.rate_hz,
+      imu_(spec.params.imu, 1.0 / spec.params.imu.rate_hz,
            StreamSeed(run_seed, HashId(spec.id), static_cast<std::uint64_t>(Stream::kImuGyro)),
            StreamSeed(run_seed, HashId(spec.id), static_cast<std::uint64_t>(Stream::kImuAccel))),
       imu_divisor_(Schedule::Divisor("imu", spec.params.imu.rate_hz, physics_rate_hz)),
-      odometry_(spec.params.odometry, dt_s_,
-                StreamSeed(run_seed, HashId(spec.id), static_cast<std::uint64_t>(Stream::kOdometry))),
+      odometry_(
+          spec.params.odometry, dt_s_,
+          StreamSeed(run_seed, HashId(spec.id), static_cast<std::uint64_t>(Stream::kOdometry))),
       controller_(MakeController(spec, physics_rate_hz)),
       schedule_(spec.actions, LandingParams{spec.spawn_p_W.z(), 0.03}) {
   if (spec.estimator == EstimatorKind::kComplementary) {
@@ -60,11 +65,14 @@ Vehicle::Vehicle(const VehicleSpec& spec, int physics_rate_hz, std::uint64_t run
     filter_divisor_ = Schedule::Divisor("estimator", spec.filter.rate_hz, physics_rate_hz);
     filter_dt_s_ = 1.0 / spec.filter.rate_hz;
     calibrate_gyro_ = spec.filter.calibrate_gyro;
-    calibration_ticks_ = static_cast<Tick>(std::llround(spec.filter.calibration_s * physics_rate_hz));
+    calibration_ticks_ =
+        static_cast<Tick>(std::llround(spec.filter.calibration_s * physics_rate_hz));
   }
   for (const auto& action : spec.actions) {
-    if (action.kind == ScheduledAction::Kind::kGoTo && !controller_->Accepts(SetpointKind::kPosition)) {
-      throw std::invalid_argument("vehicle '" + id_ + "': its controller does not take position set-points");
+    if (action.kind == ScheduledAction::Kind::kGoTo &&
+        !controller_->Accepts(SetpointKind::kPosition)) {
+      throw std::invalid_argument("vehicle '" + id_ +
+                                  "': its controller does not take position set-points");
     }
   }
   estimate_.p_W = spec.spawn_p_W;
@@ -131,8 +139,8 @@ VehiclePhysics::VehiclePhysics(const VehicleSpec& spec, int physics_rate_hz)
     : rotors_(spec.params, 1.0 / physics_rate_hz), disturbances_(spec.disturbances) {}
 
 void VehiclePhysics::BodyWrench(const BodyState& truth, Tick tick, const RotorSpeeds& omega,
-                            const Eigen::Vector3d& wind_W, Eigen::Vector3d* f_W,
-                            Eigen::Vector3d* tau_W) const {
+                                const Eigen::Vector3d& wind_W, Eigen::Vector3d* f_W,
+                                Eigen::Vector3d* tau_W) const {
   const Eigen::Vector3d v_air_B = truth.q_WB.conjugate() * (truth.v_W - wind_W);
   const Wrench rotor = rotors_.Forces(omega, v_air_B, truth.w_B);
   Eigen::Vector3d f_B = rotor.f_B;

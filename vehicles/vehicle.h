@@ -55,7 +55,8 @@ class VehiclePhysics {
 
   // The wrench to apply during the physics step of tick k, world frame, about the CoG.
   void BodyWrench(const BodyState& truth, Tick tick, const RotorSpeeds& omega,
-              const Eigen::Vector3d& wind_W, Eigen::Vector3d* f_W, Eigen::Vector3d* tau_W) const;
+                  const Eigen::Vector3d& wind_W, Eigen::Vector3d* f_W,
+                  Eigen::Vector3d* tau_W) const;
 
  private:
   RotorModel rotors_;

@@ -56,7 +56,8 @@ TEST_CASE("hover through the IMU and complementary filter stays airborne with bo
     }
   }
   MESSAGE("30-90 s: z in [" << min_z << ", " << max_z << "] m, max horizontal drift "
-                            << max_drift_60 << " m up to 60 s, " << max_drift_90 << " m up to 90 s");
+                            << max_drift_60 << " m up to 60 s, " << max_drift_90
+                            << " m up to 90 s");
   CHECK(min_z > 0.5);
   CHECK(max_z < 1.5);
   // The reference's gyro random walk (0.0105 rad/s^2/sqrt(Hz)) lets the unobservable yaw estimate

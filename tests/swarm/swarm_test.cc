@@ -78,7 +78,8 @@ TEST_CASE("vehicles are ordered by id in natural order") {
   CHECK(NaturalLess("cf1", "cf01x"));
   Scenario scenario = test::Load("swarm_hover.yaml");
   Swarm swarm(scenario.swarm, 1);
-  for (int i = 0; i < swarm.size(); ++i) CHECK(swarm.vehicle(i).id() == "cf" + std::to_string(i + 1));
+  for (int i = 0; i < swarm.size(); ++i)
+    CHECK(swarm.vehicle(i).id() == "cf" + std::to_string(i + 1));
 }
 
 VehicleSpec Idle(const std::string& id, const Eigen::Vector3d& p_W) {
