@@ -45,24 +45,29 @@ std::string DataDir() {
   return CFSWARM_SOURCE_DIR;
 }
 
-std::string ResolveParamFile(const std::string& name_or_path, const std::string& shipped_dir,
-                             const std::string& from_file) {
+bool FindParamFile(const std::string& name_or_path, const std::string& shipped_dir,
+                   const std::string& from_file, std::string* path) {
   const bool shipped =
       name_or_path.find('/') == std::string::npos && fs::path(name_or_path).extension() != ".yaml";
-  fs::path path;
+  fs::path p;
   if (shipped) {
-    path = fs::path(DataDir()) / shipped_dir / (name_or_path + ".yaml");
+    p = fs::path(DataDir()) / shipped_dir / (name_or_path + ".yaml");
   } else {
-    path = name_or_path;
-    if (path.is_relative() && !from_file.empty()) path = fs::path(from_file).parent_path() / path;
+    p = name_or_path;
+    if (p.is_relative() && !from_file.empty()) p = fs::path(from_file).parent_path() / p;
   }
-  if (!fs::exists(path)) {
-    const std::string what =
-        shipped ? "no shipped file '" + name_or_path + "' (looked for " + path.string() + ")"
-                : "file not found: " + path.string();
-    throw InputError((from_file.empty() ? std::string("cfswarm") : from_file) + ": " + what);
+  *path = p.lexically_normal().string();
+  return fs::exists(p);
+}
+
+std::string ResolveParamFile(const std::string& name_or_path, const std::string& shipped_dir,
+                             const std::string& from_file) {
+  std::string path;
+  if (!FindParamFile(name_or_path, shipped_dir, from_file, &path)) {
+    throw InputError((from_file.empty() ? std::string("cfswarm") : from_file) + ": no file '" +
+                     name_or_path + "' (looked for " + path + ")");
   }
-  return path.lexically_normal().string();
+  return path;
 }
 
 Crazyflie2Params LoadProfile(const std::string& name_or_path, const std::string& from_file) {

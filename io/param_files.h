@@ -14,6 +14,10 @@ namespace cfswarm {
 // The folder holding vehicles/, scenarios/ and tools/: $CFSWARM_DATA_DIR, else the source tree.
 std::string DataDir();
 
+// Resolves a shipped name or a path without throwing; false (with the path looked for) if absent.
+bool FindParamFile(const std::string& name_or_path, const std::string& shipped_dir,
+                   const std::string& from_file, std::string* path);
+
 // Resolves a shipped name or a path; throws InputError naming `from_file` if it does not exist.
 std::string ResolveParamFile(const std::string& name_or_path, const std::string& shipped_dir,
                              const std::string& from_file);

@@ -1,6 +1,7 @@
 #include "io/runner.h"
 
 #include <unistd.h>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -106,6 +107,10 @@ int RunScenario(const RunOptions& options) {
         if (i < 0) throw InputError("--log-vehicles: unknown vehicle id '" + id + "'");
         logged.push_back(i);
       }
+      // Rows in the swarm's (natural id) order, each vehicle once, whatever order they were named
+      // in.
+      std::sort(logged.begin(), logged.end());
+      logged.erase(std::unique(logged.begin(), logged.end()), logged.end());
     }
     std::string log_path = options.log_path;
     bool temporary_log = false;

@@ -191,16 +191,30 @@ void CheckRates(const Reader& r, const YAML::Node& v, const std::string& at,
   if (spec.estimator == EstimatorKind::kComplementary) {
     rates.push_back({"estimator_params.rate", spec.filter.rate_hz});
   }
+  // The node the file sets a key with (an override), else the vehicle's own node.
+  auto node_of = [&v](const std::string& dotted) {
+    YAML::Node node = v;
+    std::size_t start = 0;
+    while (start <= dotted.size()) {
+      const std::size_t dot = dotted.find('.', start);
+      const std::string part = dotted.substr(start, dot == std::string::npos ? dot : dot - start);
+      if (!node.IsMap() || !node[part]) return YAML::Node(v);
+      node = node[part];
+      if (dot == std::string::npos) break;
+      start = dot + 1;
+    }
+    return node;
+  };
   for (const auto& [key, hz] : rates) {
     if (hz <= 0 || physics_rate_hz % hz != 0) {
-      r.Fail(v, Reader::Join(at, key),
+      r.Fail(node_of(key), Reader::Join(at, key),
              std::to_string(hz) + " Hz does not divide the physics rate of " +
                  std::to_string(physics_rate_hz) + " Hz");
     }
   }
   const double latency_ticks = spec.params.odometry.latency_s * physics_rate_hz;
   if (std::abs(latency_ticks - std::round(latency_ticks)) > 1e-9) {
-    r.Fail(v, Reader::Join(at, "params.odometry.latency"),
+    r.Fail(node_of("params.odometry.latency"), Reader::Join(at, "params.odometry.latency"),
            "must be a whole number of physics ticks");
   }
 }
@@ -210,6 +224,11 @@ void ReadVehicleBody(const Reader& r, const YAML::Node& v, const std::string& at
   VehicleSpec& spec = out->spec;
   const std::string profile =
       v["profile"] ? r.String(v["profile"], Reader::Join(at, "profile")) : "crazyflie2";
+  std::string looked_for;
+  if (!FindParamFile(profile, "vehicles/profiles", r.file(), &looked_for)) {
+    r.Fail(v["profile"], Reader::Join(at, "profile"),
+           "no profile '" + profile + "' (looked for " + looked_for + ")");
+  }
   spec.params = LoadProfile(profile, r.file());
   if (v["params"]) ApplyYaml(r.file(), v["params"], Crazyflie2Schema(), &spec.params, "");
 
@@ -219,6 +238,10 @@ void ReadVehicleBody(const Reader& r, const YAML::Node& v, const std::string& at
     spec.controller = ControllerKind::kCrazyS;
     const std::string gains =
         v["gains"] ? r.String(v["gains"], Reader::Join(at, "gains")) : "crazys";
+    if (!FindParamFile(gains, "vehicles/controllers", r.file(), &looked_for)) {
+      r.Fail(v["gains"], Reader::Join(at, "gains"),
+             "no gains file '" + gains + "' (looked for " + looked_for + ")");
+    }
     spec.crazys = LoadCrazySGains(gains, r.file());
     if (v["controller_params"])
       ApplyYaml(r.file(), v["controller_params"], CrazySGainsSchema(), &spec.crazys, "");
@@ -446,7 +469,10 @@ Scenario LoadScenario(const std::string& path) {
       const Eigen::Vector3d size = group.vehicle.spec.params.body_size_m;
       const double min_gap = std::hypot(size.x(), size.y());
       if (MinSpacing(group.formation) < min_gap) {
-        r.Fail(s["formation"], Reader::Join(at, "formation"),
+        const YAML::Node f = s["formation"];
+        const char* size_key = f["radius"] ? "radius" : f["spacing"] ? "spacing" : nullptr;
+        r.Fail(size_key ? f[size_key] : f,
+               Reader::Join(at, size_key ? std::string("formation.") + size_key : "formation"),
                "neighbours would be " + FormatNumber(MinSpacing(group.formation)) +
                    " m apart: bodies overlap (need at least " + FormatNumber(min_gap) + " m)");
       }
@@ -457,12 +483,32 @@ Scenario LoadScenario(const std::string& path) {
   }
   if (config.vehicles.empty())
     FailFile(path, "the scenario has no vehicles (give 'vehicles' or 'swarms')");
+  // Duplicate ids, reported at the entry that repeats one: an explicit vehicle's id, or a swarm.
   std::set<std::string> ids;
-  for (const VehicleSpec& spec : config.vehicles) {
-    if (!ids.insert(spec.id).second) FailFile(path, "two vehicles have the id '" + spec.id + "'");
+  std::size_t explicit_count = root["vehicles"] ? root["vehicles"].size() : 0;
+  std::size_t group = 0, in_group = 0;
+  for (std::size_t k = 0; k < config.vehicles.size(); ++k) {
+    const VehicleSpec& spec = config.vehicles[k];
+    if (!ids.insert(spec.id).second) {
+      if (k < explicit_count) {
+        r.Fail(root["vehicles"][k]["id"], Reader::Index("vehicles", k) + ".id",
+               "two vehicles have the id '" + spec.id + "'");
+      }
+      r.Fail(root["swarms"][group], Reader::Index("swarms", group),
+             "generates the id '" + spec.id + "', which another vehicle has");
+    }
+    if (k >= explicit_count &&
+        ++in_group == static_cast<std::size_t>(scenario.groups[group].formation.count)) {
+      ++group;
+      in_group = 0;
+    }
   }
-  for (const std::string& id : scenario.log.vehicles) {
-    if (!ids.count(id)) FailFile(path, "log.vehicles names an unknown vehicle '" + id + "'");
+  for (std::size_t k = 0; k < scenario.log.vehicles.size(); ++k) {
+    const std::string& id = scenario.log.vehicles[k];
+    if (!ids.count(id)) {
+      r.Fail(root["log"]["vehicles"][k], Reader::Index("log.vehicles", k),
+             "unknown vehicle '" + id + "'");
+    }
   }
   return scenario;
 }
