@@ -111,15 +111,10 @@ BulletWorld::BulletWorld(const WorldConfig& config, double dt_s, int partitions)
 
 BulletWorld::~BulletWorld() = default;
 
-int BulletWorld::AddBody(const BodySpec& spec, int partition) {
+namespace {
+
+std::unique_ptr<btRigidBody> MakeBody(const BodySpec& spec, btCollisionShape* shape) {
   if (!(spec.mass_kg > 0.0)) throw std::invalid_argument("body mass must be positive");
-  if (!(spec.box_size_m.minCoeff() > 2.0 * kCollisionMargin)) {
-    throw std::invalid_argument("body box edges must exceed 2 mm");
-  }
-  if (partition < 0 || partition >= num_partitions()) {
-    throw std::invalid_argument("no partition " + std::to_string(partition));
-  }
-  btBoxShape* shape = impl_->ShapeFor(spec.box_size_m);
   const btTransform pose(btQuaternion(spec.q_WB.x(), spec.q_WB.y(), spec.q_WB.z(), spec.q_WB.w()),
                          ToBt(spec.p_W));
   // No motion state: nothing renders, so Bullet need not copy every transform after each step.
@@ -133,13 +128,47 @@ int BulletWorld::AddBody(const BodySpec& spec, int partition) {
   info.m_angularDamping = 0.0;
   auto body = std::make_unique<btRigidBody>(info);
   body->setActivationState(DISABLE_DEACTIVATION);
-  const int index = static_cast<int>(impl_->bodies.size());
-  body->setUserIndex(index);
-  impl_->partitions[partition]->world.addRigidBody(body.get());
-  impl_->partitions[partition]->members.push_back(index);
-  impl_->bodies.push_back(std::move(body));
-  impl_->partition_of.push_back(partition);
-  return index;
+  return body;
+}
+
+}  // namespace
+
+int BulletWorld::AddBody(const BodySpec& spec, int partition) {
+  AddBodies({spec}, {partition});
+  return num_bodies() - 1;
+}
+
+void BulletWorld::AddBodies(const std::vector<BodySpec>& specs,
+                            const std::vector<int>& partitions) {
+  if (specs.size() != partitions.size()) throw std::invalid_argument("one partition per body");
+  const int first = num_bodies();
+  const int n = static_cast<int>(specs.size());
+  std::vector<btBoxShape*> shapes(n);
+  for (int i = 0; i < n; ++i) {
+    if (partitions[i] < 0 || partitions[i] >= num_partitions()) {
+      throw std::invalid_argument("no partition " + std::to_string(partitions[i]));
+    }
+    if (!(specs[i].box_size_m.minCoeff() > 2.0 * kCollisionMargin)) {
+      throw std::invalid_argument("body box edges must exceed 2 mm");
+    }
+    if (!(specs[i].mass_kg > 0.0)) throw std::invalid_argument("body mass must be positive");
+    shapes[i] = impl_->ShapeFor(specs[i].box_size_m);
+  }
+  impl_->bodies.resize(first + n);
+  impl_->partition_of.resize(first + n);
+  for (int p = 0; p < num_partitions(); ++p) {
+    Partition& part = *impl_->partitions[p];
+    for (int i = 0; i < n; ++i) {
+      if (partitions[i] != p) continue;
+      const int index = first + i;
+      auto body = MakeBody(specs[i], shapes[i]);
+      body->setUserIndex(index);
+      part.world.addRigidBody(body.get());
+      part.members.push_back(index);
+      impl_->bodies[index] = std::move(body);
+      impl_->partition_of[index] = p;
+    }
+  }
 }
 
 int BulletWorld::num_bodies() const { return static_cast<int>(impl_->bodies.size()); }

@@ -56,6 +56,10 @@ class BulletWorld {
 
   // Bodies never sleep. Returns the body's index (0, 1, ... in insertion order).
   int AddBody(const BodySpec& spec, int partition = 0);
+  // Adds bodies with indices num_bodies() + i, allocating them partition by partition: bodies of
+  // different partitions interleaved in memory made two threads stepping two partitions no
+  // faster than one (measured: 0.30 us per body-step either way; 0.17 us when grouped).
+  void AddBodies(const std::vector<BodySpec>& specs, const std::vector<int>& partitions);
   int num_bodies() const;
   int num_partitions() const;
   int partition_of(int body) const;

@@ -22,8 +22,8 @@ Usage:
 run options:
   --duration S          simulated seconds (default: the scenario's 'duration')
   --seed N              random seed of the sensor noise (default: the scenario's 'seed')
-  --threads N           worker threads including the main one (default: the number of cores);
-                        results are bit-identical for any N
+  --threads N           worker threads including the main one (default: 1 below 400 vehicles,
+                        else the number of cores); results are bit-identical for any N
   --log FILE.csv        write the state log (README "Log columns")
   --log-rate HZ         rows per vehicle per simulated second (default: the scenario's log.rate,
                         else 100); must divide the physics rate

@@ -67,7 +67,10 @@ void PrintSummary(const Swarm& swarm, double wall_s) {
 
 }  // namespace
 
-int DefaultThreads() {
+int DefaultThreads(int vehicles) {
+  // Below a few hundred vehicles a tick is too short to share: one thread is faster (cfswarm
+  // bench: 100 drones 0.58 us per vehicle-step on 1 thread, 0.64 on 2).
+  if (vehicles < kMinVehiclesPerExtraThread) return 1;
   const unsigned n = std::thread::hardware_concurrency();
   return n == 0 ? 1 : static_cast<int>(n);
 }
@@ -84,7 +87,8 @@ int RunScenario(const RunOptions& options) {
     if (options.seed) scenario.swarm.seed = *options.seed;
     const double duration_s = options.duration_s.value_or(scenario.duration_s);
     const double log_rate_hz = options.log_rate_hz.value_or(scenario.log.rate_hz);
-    const int threads = options.threads.value_or(DefaultThreads());
+    const int threads =
+        options.threads.value_or(DefaultThreads(static_cast<int>(scenario.swarm.vehicles.size())));
     Swarm swarm(std::move(scenario.swarm), threads);
     const Clock& clock = swarm.clock();
     const Tick end_tick = clock.TickAt(duration_s);

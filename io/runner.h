@@ -29,6 +29,8 @@ int RunScenario(const RunOptions& options);
 // The Python interpreter that has Debian's matplotlib: $CFSWARM_PYTHON, else /usr/bin/python3.
 std::string PythonForPlots();
 
-int DefaultThreads();
+// The default of --threads: 1 below kMinVehiclesPerExtraThread vehicles, else the number of cores.
+constexpr int kMinVehiclesPerExtraThread = 400;
+int DefaultThreads(int vehicles);
 
 }  // namespace cfswarm

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 
 namespace cfswarm {
@@ -75,6 +76,7 @@ Swarm::Swarm(SwarmConfig config, int num_threads) : config_(std::move(config)), 
   for (auto& b : truth_) b.resize(n);
   for (auto& b : omega_) b.assign(n, RotorSpeeds{0, 0, 0, 0});
   non_finite_.assign(n, 0);
+  std::vector<BodySpec> bodies;
   for (std::size_t i = 0; i < n; ++i) {
     const VehicleSpec& spec = specs[i];
     vehicles_.push_back(std::make_unique<Vehicle>(spec, config_.physics_rate_hz, config_.seed,
@@ -83,9 +85,12 @@ Swarm::Swarm(SwarmConfig config, int num_threads) : config_(std::move(config)), 
     BodySpec body = vehicles_.back()->body_spec();
     body.p_W = spec.spawn_p_W;
     body.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(spec.spawn_yaw_rad, Eigen::Vector3d::UnitZ()));
-    const int index = world_->AddBody(body, partition_[i]);
-    truth_[0][i] = world_->State(index);
+    bodies.push_back(body);
   }
+  world_->AddBodies(bodies, partition_);
+  for (std::size_t i = 0; i < n; ++i) truth_[0][i] = world_->State(static_cast<int>(i));
+  all_indices_.resize(n);
+  std::iota(all_indices_.begin(), all_indices_.end(), 0);
   num_chunks_ = static_cast<int>((n + chunk_size_ - 1) / chunk_size_);
   stack_cpu_s_.assign(pool_.size(), 0.0);
   physics_cpu_s_.assign(pool_.size(), 0.0);
@@ -116,20 +121,27 @@ void Swarm::PhysicsStage(int partition, Tick tick, int cur, int nxt) {
   }
 }
 
+void Swarm::StackChunk(const int* indices, int count, Tick tick, int cur, int nxt) {
+  const std::vector<BodyState>& truth = truth_[cur];
+  // Stage by stage over the chunk: no stage reads another vehicle, so order is immaterial.
+  for (int k = 0; k < count; ++k) vehicles_[indices[k]]->Sense(truth[indices[k]], tick);
+  for (int k = 0; k < count; ++k) vehicles_[indices[k]]->Estimate(tick);
+  for (int k = 0; k < count; ++k) vehicles_[indices[k]]->UpdateSetpoint(tick);
+  for (int k = 0; k < count; ++k) vehicles_[indices[k]]->Control(tick);
+  for (int k = 0; k < count; ++k) {
+    const int i = indices[k];
+    vehicles_[i]->SpinRotors(omega_[cur][i], &omega_[nxt][i]);
+  }
+}
+
 void Swarm::VehicleStage(Tick tick, int cur, int nxt, int thread) {
   const auto start = timing_ ? SteadyClock::now() : SteadyClock::time_point();
-  const std::vector<BodyState>& truth = truth_[cur];
   for (;;) {
     const int chunk = next_chunk_.fetch_add(1, std::memory_order_relaxed);
     if (chunk >= num_chunks_) break;
     const int begin = chunk * chunk_size_;
     const int end = std::min(size(), begin + chunk_size_);
-    // Stage by stage over the chunk: no stage reads another vehicle, so order is immaterial.
-    for (int i = begin; i < end; ++i) vehicles_[i]->Sense(truth[i], tick);
-    for (int i = begin; i < end; ++i) vehicles_[i]->Estimate(tick);
-    for (int i = begin; i < end; ++i) vehicles_[i]->UpdateSetpoint(tick);
-    for (int i = begin; i < end; ++i) vehicles_[i]->Control(tick);
-    for (int i = begin; i < end; ++i) vehicles_[i]->SpinRotors(omega_[cur][i], &omega_[nxt][i]);
+    StackChunk(all_indices_.data() + begin, end - begin, tick, cur, nxt);
   }
   if (timing_) stack_cpu_s_[thread] += Seconds(SteadyClock::now() - start);
 }
@@ -181,12 +193,16 @@ void Swarm::Step() {
   next_chunk_.store(0, std::memory_order_relaxed);
   next_partition_.store(0, std::memory_order_relaxed);
   // Every thread first takes physics partitions while any are left, then vehicle chunks.
+  const int partitions = world_->num_partitions();
   auto work = [&](int thread) {
+    // Threads claim partitions to step, then chunks of vehicles (claiming balanced the load
+    // better than giving each thread its own partitions and their vehicles: measured 0.59 vs
+    // 0.65 us per vehicle-step at 1,000 drones on 2 threads).
     const auto physics_start = timing_ ? SteadyClock::now() : SteadyClock::time_point();
     bool stepped = false;
     for (;;) {
       const int p = next_partition_.fetch_add(1, std::memory_order_relaxed);
-      if (p >= world_->num_partitions()) break;
+      if (p >= partitions) break;
       PhysicsStage(p, tick, cur, nxt);
       stepped = true;
     }

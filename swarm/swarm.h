@@ -93,6 +93,7 @@ class Swarm {
   int Parity() const { return static_cast<int>(clock_.tick & 1); }
   void PhysicsStage(int partition, Tick tick, int cur, int nxt);
   void VehicleStage(Tick tick, int cur, int nxt, int thread);
+  void StackChunk(const int* indices, int count, Tick tick, int cur, int nxt);
   void ContactStage();
   void Repartition();
 
@@ -108,9 +109,13 @@ class Swarm {
 
   ThreadPool pool_;
   int chunk_size_ = 32;
+  std::vector<int> all_indices_;  // 0 .. n-1
   int num_chunks_ = 0;
-  std::atomic<int> next_chunk_{0};
-  std::atomic<int> next_partition_{0};
+  // Claimed by every thread during the tick: each on its own cache line, away from the members
+  // the inner loops read, so claiming work does not evict them from the other core.
+  alignas(64) std::atomic<int> next_chunk_{0};
+  alignas(64) std::atomic<int> next_partition_{0};
+  char padding_[64 - sizeof(std::atomic<int>)];
   std::unique_ptr<Partitioner> partitioner_;
   std::vector<int> partition_;  // of each vehicle, as the world has it
   std::vector<int> next_partition_of_;

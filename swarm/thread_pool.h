@@ -31,11 +31,13 @@ class ThreadPool {
   void WorkerLoop(int thread);
 
   std::vector<std::thread> workers_;
-  std::atomic<std::uint32_t> generation_{0};  // 32 bits: futex-backed wait
-  std::atomic<int> pending_{0};
-  std::atomic<bool> stop_{false};
   Task task_ = nullptr;
   void* ctx_ = nullptr;
+  std::atomic<bool> stop_{false};
+  // Written by one side and polled by the other: one cache line each.
+  alignas(64) std::atomic<std::uint32_t> generation_{0};  // 32 bits: futex-backed wait
+  alignas(64) std::atomic<int> pending_{0};
+  char padding_[64 - sizeof(std::atomic<int>)];
 };
 
 }  // namespace cfswarm
