@@ -1,5 +1,5 @@
 # Open loop: rotor speed commands played on a time schedule (system identification). Hover speed
-# for 0.5 s, a short differential burst on the +y rotors (a roll), then all motors off.
+# for 0.5 s, a 50 ms differential burst on the +y rotors (a roll), then all motors off.
 duration: 3.0
 seed: 1
 physics_rate: 1000
@@ -13,5 +13,5 @@ vehicles:
       - {t: 0.0, omega: [2400, 2400, 2400, 2400]}
       - {t: 0.5, omega: [2273, 2273, 2273, 2273]}
       - {t: 1.5, omega: [2250, 2250, 2296, 2296]}
-      - {t: 1.6, omega: [2273, 2273, 2273, 2273]}
+      - {t: 1.55, omega: [2273, 2273, 2273, 2273]}
       - {t: 2.5, omega: [0, 0, 0, 0]}
