@@ -87,6 +87,51 @@ class Reader {
   std::string file_;
 };
 
+std::shared_ptr<const Trajectory> ReadTrajectory(const Reader& r, const YAML::Node& e,
+                                                 const std::string& at) {
+  if (e["figure_eight"] && e["pieces"]) r.Fail(e, at, "give either 'figure_eight' or 'pieces'");
+  if (const YAML::Node f = e["figure_eight"]) {
+    const std::string fat = Reader::Join(at, "figure_eight");
+    r.Keys(f, fat, {"size", "period", "loops"});
+    if (!f["size"] || !f["period"])
+      r.Fail(f, fat, "a figure-eight needs 'size' [x, y] (m) and 'period' (s)");
+    const YAML::Node size = f["size"];
+    if (!size.IsSequence() || size.size() != 2)
+      r.Fail(size, Reader::Join(fat, "size"), "expected [x, y] in m");
+    const double sx = r.Number(size[0], Reader::Join(fat, "size"), 0.0, 1e3);
+    const double sy = r.Number(size[1], Reader::Join(fat, "size"), 0.0, 1e3);
+    const double period = r.Number(f["period"], Reader::Join(fat, "period"), 0.1, 1e4);
+    const int loops = f["loops"] ? r.Integer(f["loops"], Reader::Join(fat, "loops"), 1, 10000) : 1;
+    return std::make_shared<const Trajectory>(Trajectory::FigureEight(sx, sy, period, loops));
+  }
+  if (const YAML::Node list = e["pieces"]) {
+    const std::string pat = Reader::Join(at, "pieces");
+    std::vector<TrajectoryPiece> pieces;
+    for (std::size_t k = 0; k < r.Sequence(list, pat).size(); ++k) {
+      const YAML::Node& piece = list[k];
+      const std::string kat = Reader::Index(pat, k);
+      r.Keys(piece, kat, {"duration", "x", "y", "z", "yaw"});
+      TrajectoryPiece out;
+      if (!piece["duration"]) r.Fail(piece, kat, "a piece needs a 'duration' (s)");
+      out.duration_s = r.Number(piece["duration"], Reader::Join(kat, "duration"), 1e-6, 1e6);
+      const char* names[] = {"x", "y", "z", "yaw"};
+      for (int axis = 0; axis < 4; ++axis) {
+        const YAML::Node c = piece[names[axis]];
+        if (!c) continue;
+        const std::string cat = Reader::Join(kat, names[axis]);
+        if (!c.IsSequence() || c.size() < 1 || c.size() > 8) {
+          r.Fail(c, cat, "expected 1 to 8 polynomial coefficients c0 .. c7");
+        }
+        for (std::size_t n = 0; n < c.size(); ++n) out.axes[axis].c[n] = r.Number(c[n], cat);
+      }
+      pieces.push_back(out);
+    }
+    if (pieces.empty()) r.Fail(list, pat, "a trajectory needs at least one piece");
+    return std::make_shared<const Trajectory>(std::move(pieces));
+  }
+  r.Fail(e, at, "a trajectory needs 'figure_eight' or 'pieces'");
+}
+
 std::vector<ActionSpec> ReadActions(const Reader& r, const YAML::Node& list,
                                     const std::string& where) {
   std::vector<ActionSpec> actions;
@@ -94,7 +139,9 @@ std::vector<ActionSpec> ReadActions(const Reader& r, const YAML::Node& list,
   for (std::size_t i = 0; i < r.Sequence(list, where).size(); ++i) {
     const YAML::Node& e = list[i];
     const std::string at = Reader::Index(where, i);
-    r.Keys(e, at, {"t", "pos", "rel", "yaw", "action", "speed"});
+    r.Keys(e, at,
+           {"t", "pos", "rel", "yaw", "action", "speed", "duration", "height", "relative",
+            "figure_eight", "pieces"});
     ActionSpec a;
     if (!e["t"]) r.Fail(e, at, "missing key 't' (time, s)");
     a.t_s = r.Number(e["t"], Reader::Join(at, "t"), 0.0);
@@ -102,7 +149,25 @@ std::vector<ActionSpec> ReadActions(const Reader& r, const YAML::Node& list,
     last_t = a.t_s;
     const std::string action =
         e["action"] ? r.String(e["action"], Reader::Join(at, "action")) : "goto";
+    // Which keys each action takes.
+    auto only = [&](std::initializer_list<const char*> allowed) {
+      for (const auto& item : e) {
+        const std::string key = item.first.as<std::string>();
+        bool ok = key == "t" || key == "action";
+        for (const char* k : allowed) ok = ok || key == k;
+        if (!ok)
+          r.Fail(item.first, Reader::Join(at, key), "'" + action + "' takes no '" + key + "'");
+      }
+    };
+    auto duration = [&](bool required) {
+      if (e["duration"]) {
+        a.duration_s = r.Number(e["duration"], Reader::Join(at, "duration"), 1e-3, 1e6);
+      } else if (required) {
+        r.Fail(e, at, "'" + action + "' needs a 'duration' (s)");
+      }
+    };
     if (action == "goto") {
+      only({"pos", "rel", "yaw", "duration", "relative"});
       a.kind = ScheduledAction::Kind::kGoTo;
       if (e["pos"] && e["rel"]) r.Fail(e, at, "give either 'pos' or 'rel', not both");
       if (e["pos"]) {
@@ -115,21 +180,44 @@ std::vector<ActionSpec> ReadActions(const Reader& r, const YAML::Node& list,
                "a goto set-point needs 'pos' (world) or 'rel' (x, y from the spawn point, z "
                "absolute)");
       }
-      if (e["yaw"]) a.yaw_rad = r.Number(e["yaw"], Reader::Join(at, "yaw"));
-      if (e["speed"])
-        r.Fail(e["speed"], Reader::Join(at, "speed"), "'speed' belongs to 'action: land'");
-    } else if (action == "land" || action == "stop") {
-      a.kind = action == "land" ? ScheduledAction::Kind::kLand : ScheduledAction::Kind::kStop;
-      if (e["pos"] || e["rel"] || e["yaw"])
-        r.Fail(e, at, "'" + action + "' takes no position or yaw");
-      if (e["speed"]) {
-        if (action == "stop")
-          r.Fail(e["speed"], Reader::Join(at, "speed"), "'stop' takes no speed");
-        a.land_speed_mps = r.Number(e["speed"], Reader::Join(at, "speed"), 0.01, 5.0);
+      if (e["relative"]) {
+        a.from_current = r.Bool(e["relative"], Reader::Join(at, "relative"));
+        if (a.from_current && a.relative)
+          r.Fail(e["relative"], Reader::Join(at, "relative"),
+                 "'relative: true' takes 'pos' (the offset), not 'rel'");
       }
+      if (e["yaw"]) a.yaw_rad = r.Number(e["yaw"], Reader::Join(at, "yaw"));
+      duration(false);
+    } else if (action == "takeoff") {
+      only({"height", "duration"});
+      a.kind = ScheduledAction::Kind::kTakeoff;
+      if (!e["height"]) r.Fail(e, at, "'takeoff' needs a 'height' (m, world z)");
+      a.p.z() = r.Number(e["height"], Reader::Join(at, "height"), 0.0, 1e4);
+      duration(true);
+    } else if (action == "land") {
+      only({"speed", "duration", "height"});
+      a.kind = ScheduledAction::Kind::kLand;
+      if (e["speed"] && e["duration"])
+        r.Fail(e, at, "give 'land' a 'speed' or a 'duration', not both");
+      if (e["speed"]) a.land_speed_mps = r.Number(e["speed"], Reader::Join(at, "speed"), 0.01, 5.0);
+      duration(false);
+      if (e["height"]) {
+        if (a.duration_s <= 0)
+          r.Fail(e["height"], Reader::Join(at, "height"), "'height' goes with 'duration'");
+        a.p.z() = r.Number(e["height"], Reader::Join(at, "height"), 0.0, 1e4);
+        a.has_height = true;
+      }
+    } else if (action == "trajectory") {
+      only({"figure_eight", "pieces", "relative"});
+      a.kind = ScheduledAction::Kind::kTrajectory;
+      a.trajectory = ReadTrajectory(r, e, at);
+      a.from_current = e["relative"] ? r.Bool(e["relative"], Reader::Join(at, "relative")) : true;
+    } else if (action == "stop") {
+      only({});
+      a.kind = ScheduledAction::Kind::kStop;
     } else {
       r.Fail(e["action"], Reader::Join(at, "action"),
-             "unknown action '" + action + "' (goto, land, stop)");
+             "unknown action '" + action + "' (goto, takeoff, land, trajectory, stop)");
     }
     actions.push_back(a);
   }
@@ -271,7 +359,21 @@ void ReadVehicleBody(const Reader& r, const YAML::Node& v, const std::string& at
            "unknown estimator '" + estimator + "' (none, complementary)");
   }
 
-  if (v["setpoints"]) out->actions = ReadActions(r, v["setpoints"], Reader::Join(at, "setpoints"));
+  if (v["setpoints"]) {
+    out->actions = ReadActions(r, v["setpoints"], Reader::Join(at, "setpoints"));
+    // The CrazyS controller takes positions only: smooth moves and trajectories need another.
+    for (std::size_t k = 0; k < out->actions.size(); ++k) {
+      const ActionSpec& a = out->actions[k];
+      const bool full_state = a.kind == ScheduledAction::Kind::kTakeoff ||
+                              a.kind == ScheduledAction::Kind::kTrajectory || a.duration_s > 0;
+      if (full_state && spec.controller == ControllerKind::kCrazyS) {
+        r.Fail(v["setpoints"][k], Reader::Index(Reader::Join(at, "setpoints"), k),
+               "the crazys controller takes position set-points only (goto without a duration, "
+               "land with a speed); take-off, timed moves and trajectories need controller pid "
+               "or mellinger");
+      }
+    }
+  }
   if (v["disturbances"])
     out->disturbances = ReadDisturbances(r, v["disturbances"], Reader::Join(at, "disturbances"));
   if (v["motor_speeds"]) {
@@ -357,6 +459,11 @@ VehicleSpec Instantiate(const VehicleTemplate& vehicle, const std::string& id,
     if (a.relative) action.p_W.head<2>() += spawn_p_W.head<2>();
     action.yaw_rad = a.yaw_rad;
     action.land_speed_mps = a.land_speed_mps;
+    action.duration_s = a.duration_s;
+    action.relative = a.from_current;
+    action.trajectory = a.trajectory;
+    // A landing with a duration goes down to its height, by default the spawn height.
+    if (a.kind == ScheduledAction::Kind::kLand && !a.has_height) action.p_W.z() = spawn_p_W.z();
     spec.actions.push_back(action);
   }
   spec.disturbances.clear();

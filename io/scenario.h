@@ -16,10 +16,14 @@ namespace cfswarm {
 struct ActionSpec {
   ScheduledAction::Kind kind = ScheduledAction::Kind::kGoTo;
   double t_s = 0;
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();
-  bool relative = false;
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();  // goto target; takeoff/land: z = height
+  bool relative = false;                        // `rel`: x, y from the spawn point
+  bool from_current = false;                    // `relative: true`: from the current set-point
+  bool has_height = false;                      // land: `height` given (else the spawn height)
   double yaw_rad = 0;
   double land_speed_mps = 0.3;
+  double duration_s = 0;
+  std::shared_ptr<const Trajectory> trajectory;
 };
 
 struct DisturbanceSpec {

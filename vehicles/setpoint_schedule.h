@@ -1,24 +1,38 @@
-// A vehicle's scripted set-points: timed actions, each held until the next (paper Sec. 2.2).
+// A vehicle's scripted set-points: timed actions, each held until the next (paper Sec. 2.2), and
+// the high-level commander (as in the firmware): take-off, land and go-to as smooth moves, and
+// polynomial trajectories, all sampled into full-state set-points every tick.
 #pragma once
 
 #include <vector>
 
+#include <memory>
+
 #include "engine/clock.h"
 #include "vehicles/state_estimate.h"
+#include "vehicles/trajectory.h"
 
 namespace cfswarm {
 
 struct ScheduledAction {
   enum class Kind : std::uint8_t {
-    kGoTo,  // position + yaw set-point
-    kLand,  // descend at land_speed to the landing height, then motors off
-    kStop,  // motors off at once
+    kGoTo,        // to p_W, yaw_rad: at once (a position set-point), or in duration_s (smooth)
+    kLand,        // down to the landing height, then motors off: at land_speed, or in duration_s
+    kStop,        // motors off at once
+    kTakeoff,     // up to the height p_W.z() in duration_s, keeping x, y and yaw
+    kTrajectory,  // follow `trajectory`
   };
   Kind kind = Kind::kGoTo;
   Tick tick = 0;
-  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  // kGoTo: target; kLand: x, y kept from before
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  // kGoTo: target; kTakeoff, kLand: z = height
   double yaw_rad = 0.0;
-  double land_speed_mps = 0.3;  // kLand
+  double land_speed_mps = 0.3;  // kLand without a duration
+  double duration_s = 0.0;      // kGoTo, kTakeoff, kLand: 0 = at once (kGoTo) or at land_speed
+  bool relative = false;        // kGoTo: p_W is an offset from the current set-point;
+                                // kTrajectory: the trajectory starts where the vehicle is
+  std::shared_ptr<const Trajectory> trajectory;  // kTrajectory
+
+  // The set-point kind the action produces.
+  SetpointKind produces() const;
 };
 
 struct LandingParams {
@@ -34,6 +48,8 @@ class SetpointSchedule {
 
   // The set-point for this tick; advances through the actions as their ticks come.
   Setpoint Update(Tick tick, double dt_s, const StateEstimate& estimate);
+  // The reference a smooth move starts from: the current set-point, or the estimate when idle.
+  ReferenceSample CurrentReference(const StateEstimate& estimate) const;
   bool empty() const { return actions_.empty(); }
   const std::vector<ScheduledAction>& actions() const { return actions_; }
 
@@ -44,6 +60,13 @@ class SetpointSchedule {
   Setpoint current_;
   bool landing_active_ = false;
   double land_speed_mps_ = 0.0;
+  // The smooth move or trajectory being flown, if any.
+  Trajectory move_;
+  bool move_active_ = false;
+  Tick move_start_ = 0;
+  Eigen::Vector3d move_origin_W_ = Eigen::Vector3d::Zero();
+  double move_yaw0_ = 0.0;
+  bool land_after_move_ = false;
 };
 
 }  // namespace cfswarm

@@ -14,6 +14,12 @@ const char* ToString(SetpointKind kind) {
       return "idle";
     case SetpointKind::kPosition:
       return "position";
+    case SetpointKind::kFullState:
+      return "full_state";
+    case SetpointKind::kVelocity:
+      return "velocity";
+    case SetpointKind::kAttitude:
+      return "attitude";
   }
   return "?";
 }
@@ -69,10 +75,9 @@ Vehicle::Vehicle(const VehicleSpec& spec, int physics_rate_hz, std::uint64_t run
         static_cast<Tick>(std::llround(spec.filter.calibration_s * physics_rate_hz));
   }
   for (const auto& action : spec.actions) {
-    if (action.kind == ScheduledAction::Kind::kGoTo &&
-        !controller_->Accepts(SetpointKind::kPosition)) {
-      throw std::invalid_argument("vehicle '" + id_ +
-                                  "': its controller does not take position set-points");
+    if (!controller_->Accepts(action.produces())) {
+      throw std::invalid_argument("vehicle '" + id_ + "': its controller does not take " +
+                                  ToString(action.produces()) + " set-points");
     }
   }
   estimate_.p_W = spec.spawn_p_W;

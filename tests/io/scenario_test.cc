@@ -83,30 +83,30 @@ TEST_CASE("hover_estimator.yaml selects the complementary filter with its shippe
 }
 
 TEST_CASE(
-    "hover_disturbance.yaml: a push over ticks 40000 to 40100 and a roll kick over ticks 60000 to "
-    "60050") {
+    "hover_disturbance.yaml: a push over ticks 30000 to 30200 and a roll kick over ticks 45000 to "
+    "45050") {
   const Scenario s = LoadScenario(Shipped("hover_disturbance.yaml"));
   REQUIRE(s.swarm.vehicles.size() == 1);
   const auto& d = s.swarm.vehicles[0].disturbances;
   REQUIRE(d.size() == 2);
-  CHECK(d[0].start == 40000);
-  CHECK(d[0].end == 40100);
-  CHECK(d[0].f_W == Eigen::Vector3d(0.05, 0, 0));
+  CHECK(d[0].start == 30000);
+  CHECK(d[0].end == 30200);
+  CHECK(d[0].f_W == Eigen::Vector3d(0.2, 0, 0));
   CHECK(d[0].tau_B == Eigen::Vector3d::Zero());
-  CHECK(d[1].start == 60000);
-  CHECK(d[1].end == 60050);
+  CHECK(d[1].start == 45000);
+  CHECK(d[1].end == 45050);
   CHECK(d[1].f_W == Eigen::Vector3d::Zero());
-  CHECK(d[1].tau_B == Eigen::Vector3d(2.0e-4, 0, 0));
+  CHECK(d[1].tau_B == Eigen::Vector3d(1.0e-3, 0, 0));
 }
 
-TEST_CASE("open_loop.yaml: five rotor speed entries at ticks 0, 500, 1500, 1600, 2500") {
+TEST_CASE("open_loop.yaml: five rotor speed entries at ticks 0, 500, 1500, 1550, 2500") {
   const Scenario s = LoadScenario(Shipped("open_loop.yaml"));
   REQUIRE(s.swarm.vehicles.size() == 1);
   const VehicleSpec& v = s.swarm.vehicles[0];
   CHECK(v.controller == ControllerKind::kMotorSpeeds);
   CHECK(v.actions.empty());
   REQUIRE(v.motor_speeds.size() == 5);
-  const Tick ticks[] = {0, 500, 1500, 1600, 2500};
+  const Tick ticks[] = {0, 500, 1500, 1550, 2500};
   for (int i = 0; i < 5; ++i) {
     CAPTURE(i);
     CHECK(v.motor_speeds[i].tick == ticks[i]);

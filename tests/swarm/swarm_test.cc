@@ -110,18 +110,24 @@ TEST_CASE("a drone dropped onto the ground comes to rest on it") {
   CHECK(swarm.crash_count() == 1);
 }
 
+ScheduledAction GoTo(Tick tick, const Eigen::Vector3d& p_W) {
+  ScheduledAction action;
+  action.tick = tick;
+  action.p_W = p_W;
+  return action;
+}
+
 TEST_CASE("two drones flown into each other produce a contact event naming both") {
   // cfB hovers 0.3 m above cfA; at t = 25 s its set-point drops to cfA's altitude.
   Scenario scenario = test::Load("hover.yaml");
   VehicleSpec a = scenario.swarm.vehicles.front();
   a.id = "cfA";
   a.spawn_p_W = {0, 0, 0.015};
-  a.actions = {{ScheduledAction::Kind::kGoTo, 0, {0, 0, 1.0}, 0, 0}};
+  a.actions = {GoTo(0, {0, 0, 1.0})};
   VehicleSpec b = a;
   b.id = "cfB";
   b.spawn_p_W = {0, 0, 0.315};
-  b.actions = {{ScheduledAction::Kind::kGoTo, 0, {0, 0, 1.3}, 0, 0},
-               {ScheduledAction::Kind::kGoTo, 25000, {0, 0, 1.0}, 0, 0}};
+  b.actions = {GoTo(0, {0, 0, 1.3}), GoTo(25000, {0, 0, 1.0})};
   SwarmConfig config = scenario.swarm;
   config.vehicles = {a, b};
   config.crash.motors_off = true;
