@@ -51,7 +51,7 @@ cfswarm_library(cfswarm_vehicles
   vehicles/crazyflie2_params.cc vehicles/params_schema.cc vehicles/rotor_model.cc vehicles/imu.cc
   vehicles/odometry.cc vehicles/complementary_filter.cc vehicles/crazys_controller.cc
   vehicles/motor_speeds_controller.cc vehicles/setpoint_schedule.cc vehicles/vehicle.cc
-  vehicles/allocation.cc
+  vehicles/allocation.cc vehicles/pid_controller.cc vehicles/mellinger_controller.cc
   vehicles/trajectory.cc)
 target_link_libraries(cfswarm_vehicles PUBLIC cfswarm_worlds)
 

@@ -78,6 +78,14 @@ CrazySGains LoadCrazySGains(const std::string& name_or_path, const std::string& 
   return LoadParamFile(name_or_path, from_file, CrazySGainsSchema(), "vehicles/controllers");
 }
 
+PidGains LoadPidGains(const std::string& name_or_path, const std::string& from_file) {
+  return LoadParamFile(name_or_path, from_file, PidGainsSchema(), "vehicles/controllers");
+}
+
+MellingerGains LoadMellingerGains(const std::string& name_or_path, const std::string& from_file) {
+  return LoadParamFile(name_or_path, from_file, MellingerGainsSchema(), "vehicles/controllers");
+}
+
 ComplementaryFilterParams LoadFilterParams(const std::string& name_or_path,
                                            const std::string& from_file) {
   return LoadParamFile(name_or_path, from_file, ComplementaryFilterSchema(), "vehicles/estimators");

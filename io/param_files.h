@@ -8,6 +8,8 @@
 #include "vehicles/complementary_filter.h"
 #include "vehicles/crazyflie2_params.h"
 #include "vehicles/crazys_controller.h"
+#include "vehicles/mellinger_controller.h"
+#include "vehicles/pid_controller.h"
 
 namespace cfswarm {
 
@@ -25,6 +27,9 @@ std::string ResolveParamFile(const std::string& name_or_path, const std::string&
 // A profile may start with `base: NAME` and override some keys of that profile.
 Crazyflie2Params LoadProfile(const std::string& name_or_path, const std::string& from_file = "");
 CrazySGains LoadCrazySGains(const std::string& name_or_path, const std::string& from_file = "");
+PidGains LoadPidGains(const std::string& name_or_path, const std::string& from_file = "");
+MellingerGains LoadMellingerGains(const std::string& name_or_path,
+                                  const std::string& from_file = "");
 ComplementaryFilterParams LoadFilterParams(const std::string& name_or_path,
                                            const std::string& from_file = "");
 

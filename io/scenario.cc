@@ -268,16 +268,38 @@ std::vector<MotorSpeedsSpec> ReadMotorSpeeds(const Reader& r, const YAML::Node& 
 
 // The keys a vehicle and a template share.
 // Every loop rate of a vehicle must divide the physics rate; say which key does not.
+// The Hz-valued fields of a parameter struct, by dotted key.
+template <class T>
+void CollectRates(const ParamSchema<T>& schema, const T& params, const std::string& prefix,
+                  std::vector<std::pair<std::string, int>>* rates) {
+  for (const auto& field : schema) {
+    if (std::string(field.unit) != "Hz") continue;
+    double value = 0;
+    field.get(params, &value);
+    rates->push_back({prefix + field.key, static_cast<int>(value)});
+  }
+}
+
+// Every loop rate of a vehicle must divide the physics rate; say which key does not.
 void CheckRates(const Reader& r, const YAML::Node& v, const std::string& at,
                 const VehicleSpec& spec, int physics_rate_hz) {
-  std::vector<std::pair<std::string, int>> rates = {{"params.imu.rate", spec.params.imu.rate_hz}};
-  if (spec.controller == ControllerKind::kCrazyS) {
-    rates.push_back({"controller_params.rates.position", spec.crazys.position_rate_hz});
-    rates.push_back({"controller_params.rates.attitude", spec.crazys.attitude_rate_hz});
-    rates.push_back({"controller_params.rates.rate", spec.crazys.rate_rate_hz});
+  std::vector<std::pair<std::string, int>> rates;
+  CollectRates(Crazyflie2Schema(), spec.params, "params.", &rates);
+  switch (spec.controller) {
+    case ControllerKind::kCrazyS:
+      CollectRates(CrazySGainsSchema(), spec.crazys, "controller_params.", &rates);
+      break;
+    case ControllerKind::kPid:
+      CollectRates(PidGainsSchema(), spec.pid, "controller_params.", &rates);
+      break;
+    case ControllerKind::kMellinger:
+      CollectRates(MellingerGainsSchema(), spec.mellinger, "controller_params.", &rates);
+      break;
+    case ControllerKind::kMotorSpeeds:
+      break;
   }
   if (spec.estimator == EstimatorKind::kComplementary) {
-    rates.push_back({"estimator_params.rate", spec.filter.rate_hz});
+    CollectRates(ComplementaryFilterSchema(), spec.filter, "estimator_params.", &rates);
   }
   // The node the file sets a key with (an override), else the vehicle's own node.
   auto node_of = [&v](const std::string& dotted) {
@@ -322,24 +344,38 @@ void ReadVehicleBody(const Reader& r, const YAML::Node& v, const std::string& at
 
   const std::string controller =
       v["controller"] ? r.String(v["controller"], Reader::Join(at, "controller")) : "crazys";
-  if (controller == "crazys") {
-    spec.controller = ControllerKind::kCrazyS;
+  // A controller with gains: its file (default: the shipped one of its name) and overrides.
+  auto gains_file = [&](const std::string& default_name) {
     const std::string gains =
-        v["gains"] ? r.String(v["gains"], Reader::Join(at, "gains")) : "crazys";
+        v["gains"] ? r.String(v["gains"], Reader::Join(at, "gains")) : default_name;
     if (!FindParamFile(gains, "vehicles/controllers", r.file(), &looked_for)) {
       r.Fail(v["gains"], Reader::Join(at, "gains"),
              "no gains file '" + gains + "' (looked for " + looked_for + ")");
     }
-    spec.crazys = LoadCrazySGains(gains, r.file());
+    return gains;
+  };
+  if (controller == "crazys") {
+    spec.controller = ControllerKind::kCrazyS;
+    spec.crazys = LoadCrazySGains(gains_file("crazys"), r.file());
     if (v["controller_params"])
       ApplyYaml(r.file(), v["controller_params"], CrazySGainsSchema(), &spec.crazys, "");
+  } else if (controller == "pid") {
+    spec.controller = ControllerKind::kPid;
+    spec.pid = LoadPidGains(gains_file("pid"), r.file());
+    if (v["controller_params"])
+      ApplyYaml(r.file(), v["controller_params"], PidGainsSchema(), &spec.pid, "");
+  } else if (controller == "mellinger") {
+    spec.controller = ControllerKind::kMellinger;
+    spec.mellinger = LoadMellingerGains(gains_file("mellinger"), r.file());
+    if (v["controller_params"])
+      ApplyYaml(r.file(), v["controller_params"], MellingerGainsSchema(), &spec.mellinger, "");
   } else if (controller == "motor_speeds") {
     spec.controller = ControllerKind::kMotorSpeeds;
     if (v["controller_params"] || v["gains"])
       r.Fail(v, at, "the motor_speeds controller has no gains");
   } else {
     r.Fail(v["controller"], Reader::Join(at, "controller"),
-           "unknown controller '" + controller + "' (crazys, motor_speeds)");
+           "unknown controller '" + controller + "' (crazys, pid, mellinger, motor_speeds)");
   }
 
   const std::string estimator =

@@ -60,6 +60,9 @@ AllocationResult Allocator::Allocate(double thrust_N, const Eigen::Vector3d& tau
     // The thrust closest to the request with which roll and pitch fit.
     double t_lo = -INFINITY, t_hi = INFINITY;
     FeasibleScale(rp, per_newton, 0.0, f_max, &t_lo, &t_hi);
+    // With roll and pitch scaled to the full range the interval is a point, and round-off may
+    // invert it; std::clamp needs lo <= hi.
+    t_hi = std::max(t_hi, t_lo);
     const double thrust = std::clamp(thrust_N, t_lo, t_hi);
     const Eigen::Vector4d base = per_newton * thrust + rp;
     // As much of the yaw torque as fits on top.

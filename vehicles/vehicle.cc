@@ -42,6 +42,10 @@ std::unique_ptr<Controller> MakeController(const VehicleSpec& spec, int physics_
   switch (spec.controller) {
     case ControllerKind::kCrazyS:
       return std::make_unique<CrazySController>(spec.crazys, physics_rate_hz);
+    case ControllerKind::kPid:
+      return std::make_unique<PidController>(spec.pid, spec.params, physics_rate_hz);
+    case ControllerKind::kMellinger:
+      return std::make_unique<MellingerController>(spec.mellinger, spec.params, physics_rate_hz);
     case ControllerKind::kMotorSpeeds:
       return std::make_unique<MotorSpeedsController>(spec.motor_speeds);
   }

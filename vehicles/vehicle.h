@@ -13,14 +13,16 @@
 #include "vehicles/controller.h"
 #include "vehicles/crazys_controller.h"
 #include "vehicles/imu.h"
+#include "vehicles/mellinger_controller.h"
 #include "vehicles/motor_speeds_controller.h"
 #include "vehicles/odometry.h"
+#include "vehicles/pid_controller.h"
 #include "vehicles/rotor_model.h"
 #include "vehicles/setpoint_schedule.h"
 
 namespace cfswarm {
 
-enum class ControllerKind : std::uint8_t { kCrazyS, kMotorSpeeds };
+enum class ControllerKind : std::uint8_t { kCrazyS, kPid, kMellinger, kMotorSpeeds };
 enum class EstimatorKind : std::uint8_t { kNone, kComplementary };
 
 // An external force (world frame) and torque (body frame) over [start, end) ticks.
@@ -37,6 +39,8 @@ struct VehicleSpec {
   Crazyflie2Params params;
   ControllerKind controller = ControllerKind::kCrazyS;
   CrazySGains crazys;
+  PidGains pid;
+  MellingerGains mellinger;
   std::vector<TimedRotorSpeeds> motor_speeds;
   EstimatorKind estimator = EstimatorKind::kNone;
   ComplementaryFilterParams filter;

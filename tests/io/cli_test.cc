@@ -161,13 +161,13 @@ TEST_CASE("cfswarm run: a bad scenario exits 2 and prints file:line and the key"
                                      "duration: 1\n"
                                      "vehicles:\n"
                                      "  - id: cf1\n"
-                                     "    controller: pid\n");
+                                     "    controller: lqr\n");
   const Result r = Cfswarm(dir, "run", "run " + Quote(path) + " --quiet");
   CHECK(r.status == 2);
   CAPTURE(r.err);
   CHECK(Contains(r.err, path + ":4:"));
   CHECK(Contains(r.err, "vehicles[0].controller"));
-  CHECK(Contains(r.err, "'pid'"));
+  CHECK(Contains(r.err, "'lqr'"));
 }
 
 TEST_CASE("cfswarm run hover.yaml --duration 6 --log-rate 10: 61 rows at t = 0, 0.1, ..., 6") {

@@ -213,9 +213,9 @@ TEST_CASE("an unknown controller is an error naming it and the known ones") {
   CheckError("unknown_controller", R"(
 vehicles:
   - id: cf1
-    controller: pid
+    controller: lqr
 )",
-             3, "vehicles[0].controller", {"'pid'", "crazys", "motor_speeds"});
+             3, "vehicles[0].controller", {"'lqr'", "crazys", "pid", "mellinger", "motor_speeds"});
 }
 
 TEST_CASE("an unknown estimator is an error naming it and the known ones") {
