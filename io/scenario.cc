@@ -141,7 +141,7 @@ std::vector<ActionSpec> ReadActions(const Reader& r, const YAML::Node& list,
     const std::string at = Reader::Index(where, i);
     r.Keys(e, at,
            {"t", "pos", "rel", "yaw", "action", "speed", "duration", "height", "relative",
-            "figure_eight", "pieces"});
+            "figure_eight", "pieces", "vel", "yaw_rate", "roll", "pitch", "thrust"});
     ActionSpec a;
     if (!e["t"]) r.Fail(e, at, "missing key 't' (time, s)");
     a.t_s = r.Number(e["t"], Reader::Join(at, "t"), 0.0);
@@ -215,9 +215,25 @@ std::vector<ActionSpec> ReadActions(const Reader& r, const YAML::Node& list,
     } else if (action == "stop") {
       only({});
       a.kind = ScheduledAction::Kind::kStop;
+    } else if (action == "velocity") {
+      only({"vel", "yaw_rate"});
+      a.kind = ScheduledAction::Kind::kVelocity;
+      if (!e["vel"]) r.Fail(e, at, "'velocity' needs 'vel' [x, y, z] (m/s, world frame)");
+      a.v = r.Vector3(e["vel"], Reader::Join(at, "vel"));
+      if (e["yaw_rate"]) a.yaw_rate_radps = r.Number(e["yaw_rate"], Reader::Join(at, "yaw_rate"));
+    } else if (action == "attitude") {
+      only({"roll", "pitch", "yaw", "thrust"});
+      a.kind = ScheduledAction::Kind::kAttitude;
+      if (!e["thrust"]) r.Fail(e, at, "'attitude' needs 'thrust' (N, collective)");
+      a.thrust_N = r.Number(e["thrust"], Reader::Join(at, "thrust"), 0.0, 100.0);
+      if (e["roll"]) a.roll_rad = r.Number(e["roll"], Reader::Join(at, "roll"), -M_PI, M_PI);
+      if (e["pitch"])
+        a.pitch_rad = r.Number(e["pitch"], Reader::Join(at, "pitch"), -M_PI / 2, M_PI / 2);
+      if (e["yaw"]) a.yaw_rad = r.Number(e["yaw"], Reader::Join(at, "yaw"));
     } else {
       r.Fail(e["action"], Reader::Join(at, "action"),
-             "unknown action '" + action + "' (goto, takeoff, land, trajectory, stop)");
+             "unknown action '" + action +
+                 "' (goto, takeoff, land, trajectory, velocity, attitude, stop)");
     }
     actions.push_back(a);
   }
@@ -401,12 +417,14 @@ void ReadVehicleBody(const Reader& r, const YAML::Node& v, const std::string& at
     for (std::size_t k = 0; k < out->actions.size(); ++k) {
       const ActionSpec& a = out->actions[k];
       const bool full_state = a.kind == ScheduledAction::Kind::kTakeoff ||
-                              a.kind == ScheduledAction::Kind::kTrajectory || a.duration_s > 0;
+                              a.kind == ScheduledAction::Kind::kTrajectory ||
+                              a.kind == ScheduledAction::Kind::kVelocity ||
+                              a.kind == ScheduledAction::Kind::kAttitude || a.duration_s > 0;
       if (full_state && spec.controller == ControllerKind::kCrazyS) {
         r.Fail(v["setpoints"][k], Reader::Index(Reader::Join(at, "setpoints"), k),
                "the crazys controller takes position set-points only (goto without a duration, "
-               "land with a speed); take-off, timed moves and trajectories need controller pid "
-               "or mellinger");
+               "land with a speed); take-off, timed moves, trajectories, velocity and attitude "
+               "set-points need controller pid or mellinger");
       }
     }
   }
@@ -498,6 +516,11 @@ VehicleSpec Instantiate(const VehicleTemplate& vehicle, const std::string& id,
     action.duration_s = a.duration_s;
     action.relative = a.from_current;
     action.trajectory = a.trajectory;
+    action.v_W = a.v;
+    action.yaw_rate_radps = a.yaw_rate_radps;
+    action.roll_rad = a.roll_rad;
+    action.pitch_rad = a.pitch_rad;
+    action.thrust_N = a.thrust_N;
     // A landing with a duration goes down to its height, by default the spawn height.
     if (a.kind == ScheduledAction::Kind::kLand && !a.has_height) action.p_W.z() = spawn_p_W.z();
     spec.actions.push_back(action);

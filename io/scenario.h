@@ -24,6 +24,9 @@ struct ActionSpec {
   double land_speed_mps = 0.3;
   double duration_s = 0;
   std::shared_ptr<const Trajectory> trajectory;
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();  // velocity: world velocity
+  double yaw_rate_radps = 0;
+  double roll_rad = 0, pitch_rad = 0, thrust_N = 0;  // attitude
 };
 
 struct DisturbanceSpec {

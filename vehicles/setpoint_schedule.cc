@@ -25,6 +25,10 @@ SetpointKind ScheduledAction::produces() const {
     case Kind::kTakeoff:
     case Kind::kTrajectory:
       return SetpointKind::kFullState;
+    case Kind::kVelocity:
+      return SetpointKind::kVelocity;
+    case Kind::kAttitude:
+      return SetpointKind::kAttitude;
   }
   return SetpointKind::kIdle;
 }
@@ -33,6 +37,14 @@ ReferenceSample SetpointSchedule::CurrentReference(const StateEstimate& estimate
   ReferenceSample r;
   if (current_.kind == SetpointKind::kIdle) {
     r.p = estimate.p_W;
+    r.yaw = estimate.rpy.z();
+    return r;
+  }
+  // Velocity and attitude set-points hold no position: a move after them starts where the
+  // vehicle is, at the velocity it was told to fly.
+  if (current_.kind == SetpointKind::kVelocity || current_.kind == SetpointKind::kAttitude) {
+    r.p = estimate.p_W;
+    r.v = current_.kind == SetpointKind::kVelocity ? current_.v_W : estimate.v_W;
     r.yaw = estimate.rpy.z();
     return r;
   }
@@ -98,6 +110,28 @@ Setpoint SetpointSchedule::Update(Tick tick, double dt_s, const StateEstimate& e
         break;
       case ScheduledAction::Kind::kStop:
         current_ = {};
+        landing_active_ = false;
+        move_active_ = false;
+        break;
+      case ScheduledAction::Kind::kVelocity:
+        current_ = {};
+        current_.kind = SetpointKind::kVelocity;
+        current_.v_W = action.v_W;
+        current_.yaw_rate_radps = action.yaw_rate_radps;
+        // The reference position and yaw a later smooth move starts from.
+        current_.p_W = estimate.p_W;
+        current_.yaw_rad = estimate.rpy.z();
+        landing_active_ = false;
+        move_active_ = false;
+        break;
+      case ScheduledAction::Kind::kAttitude:
+        current_ = {};
+        current_.kind = SetpointKind::kAttitude;
+        current_.roll_rad = action.roll_rad;
+        current_.pitch_rad = action.pitch_rad;
+        current_.yaw_rad = action.yaw_rad;
+        current_.thrust_N = action.thrust_N;
+        current_.p_W = estimate.p_W;
         landing_active_ = false;
         move_active_ = false;
         break;

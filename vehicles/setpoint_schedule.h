@@ -20,6 +20,8 @@ struct ScheduledAction {
     kStop,        // motors off at once
     kTakeoff,     // up to the height p_W.z() in duration_s, keeping x, y and yaw
     kTrajectory,  // follow `trajectory`
+    kVelocity,    // hold the world velocity v_W and yaw rate yaw_rate_radps
+    kAttitude,    // hold roll_rad, pitch_rad, yaw_rad and thrust_N
   };
   Kind kind = Kind::kGoTo;
   Tick tick = 0;
@@ -29,7 +31,11 @@ struct ScheduledAction {
   double duration_s = 0.0;      // kGoTo, kTakeoff, kLand: 0 = at once (kGoTo) or at land_speed
   bool relative = false;        // kGoTo: p_W is an offset from the current set-point;
                                 // kTrajectory: the trajectory starts where the vehicle is
-  std::shared_ptr<const Trajectory> trajectory;  // kTrajectory
+  std::shared_ptr<const Trajectory> trajectory;   // kTrajectory
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  // kVelocity, m/s
+  double yaw_rate_radps = 0.0;                    // kVelocity
+  double roll_rad = 0.0, pitch_rad = 0.0;         // kAttitude
+  double thrust_N = 0.0;                          // kAttitude
 
   // The set-point kind the action produces.
   SetpointKind produces() const;

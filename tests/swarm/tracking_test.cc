@@ -105,3 +105,57 @@ TEST_CASE("the crazys controller rejects take-off and trajectories with a clear 
 
 }  // namespace
 }  // namespace cfswarm
+
+namespace cfswarm {
+namespace {
+
+TEST_CASE("velocity and attitude set-points from a scenario move pid and mellinger vehicles") {
+  for (const char* controller : {"pid", "mellinger"}) {
+    CAPTURE(std::string(controller));
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("cfswarm_kinds_" + std::string(controller) + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    const std::string path = (dir / "kinds.yaml").string();
+    // Hover thrust of the 27 g vehicle: 0.2649 N.
+    std::ofstream(path)
+        << "vehicles:\n"
+           "  - id: cf1\n"
+           "    profile: crazyflie2_forster\n"
+           "    controller: "
+        << controller
+        << "\n"
+           "    setpoints:\n"
+           "      - {t: 0.5, action: takeoff, height: 1.0, duration: 2.0}\n"
+           "      - {t: 4.0, action: velocity, vel: [0.3, 0, 0]}\n"
+           "      - {t: 7.0, action: goto, pos: [0, 0, 0], relative: true, duration: 1.0}\n"
+           "      - {t: 9.0, action: attitude, pitch: 0.1, thrust: 0.2662}\n"
+           "      - {t: 9.5, action: goto, pos: [0, 0, 0], relative: true, duration: 1.0}\n";
+    Scenario scenario = LoadScenario(path);
+    Swarm swarm(scenario.swarm, 1);
+    double x_at_4 = 0, vx_at_6 = 0, x_at_9 = 0, vx_at_9_5 = 0;
+    while (swarm.clock().seconds() < 12.0) {
+      swarm.Step();
+      REQUIRE(swarm.healthy());
+      const Tick k = swarm.clock().tick;
+      if (k == 4000) x_at_4 = swarm.state(0).p_W.x();
+      if (k == 6000) vx_at_6 = swarm.state(0).v_W.x();
+      if (k == 9000) x_at_9 = swarm.state(0).p_W.x();
+      if (k == 9500) vx_at_9_5 = swarm.state(0).v_W.x();
+    }
+    MESSAGE(std::string(controller)
+            << ": vx " << vx_at_6 << " m/s under a 0.3 m/s set-point; after a 0.1 rad pitch "
+            << "for 0.5 s vx " << vx_at_9_5 << " m/s");
+    // The velocity loop holds the commanded speed (within 10 %: rotor drag, P-only for mellinger).
+    CHECK(vx_at_6 == doctest::Approx(0.3).epsilon(0.1));
+    CHECK(x_at_9 - x_at_4 > 0.7);
+    // Pitching forward accelerates toward +x (reference section 1).
+    CHECK(vx_at_9_5 > 0.2);
+    // The vehicle ends hovering: the relative go-to holds where it was.
+    CHECK(swarm.state(0).v_W.norm() < 0.05);
+    CHECK(swarm.state(0).p_W.z() == doctest::Approx(1.0).epsilon(0.05));
+    std::filesystem::remove_all(dir);
+  }
+}
+
+}  // namespace
+}  // namespace cfswarm
