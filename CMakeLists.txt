@@ -44,8 +44,10 @@ endfunction()
 cfswarm_library(cfswarm_engine engine/clock.cc engine/bullet_world.cc)
 target_link_libraries(cfswarm_engine PUBLIC Eigen3::Eigen PRIVATE PkgConfig::BULLET)
 
-add_library(cfswarm_worlds INTERFACE)
-target_link_libraries(cfswarm_worlds INTERFACE cfswarm_engine)
+find_package(octomap REQUIRED)
+cfswarm_library(cfswarm_worlds worlds/occupancy_map.cc worlds/map_builder.cc)
+target_include_directories(cfswarm_worlds SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(cfswarm_worlds PUBLIC cfswarm_engine ${OCTOMAP_LIBRARIES})
 
 cfswarm_library(cfswarm_vehicles
   vehicles/crazyflie2_params.cc vehicles/params_schema.cc vehicles/rotor_model.cc vehicles/imu.cc
@@ -60,7 +62,7 @@ cfswarm_library(cfswarm_swarm swarm/thread_pool.cc swarm/swarm.cc swarm/formatio
 target_link_libraries(cfswarm_swarm PUBLIC cfswarm_vehicles Threads::Threads)
 
 cfswarm_library(cfswarm_io io/yaml_params.cc io/param_files.cc io/scenario.cc io/csv_log.cc
-  io/runner.cc io/bench.cc)
+  io/runner.cc io/bench.cc io/map_tool.cc)
 target_link_libraries(cfswarm_io PUBLIC cfswarm_swarm yaml-cpp)
 target_compile_definitions(cfswarm_io PRIVATE CFSWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

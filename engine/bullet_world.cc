@@ -3,6 +3,9 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -44,10 +47,12 @@ struct Partition {
   btSequentialImpulseConstraintSolver solver;
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
   std::unique_ptr<btRigidBody> ground_body;
+  std::vector<std::unique_ptr<btCollisionObject>> statics;
   std::vector<int> members;
   std::vector<ContactPair> contacts;
 
   ~Partition() {
+    for (auto& object : statics) world.removeCollisionObject(object.get());
     if (ground_body) world.removeRigidBody(ground_body.get());
   }
 };
@@ -56,6 +61,10 @@ struct BulletWorld::Impl {
   std::unique_ptr<btCollisionShape> ground_shape;
   // Shapes are shared between bodies (and partitions): Bullet only reads them while stepping.
   std::vector<std::unique_ptr<btBoxShape>> shapes;
+  // Static geometry: child shapes shared by size, and the chunk compounds (shared by partitions).
+  std::vector<std::unique_ptr<btCollisionShape>> static_children;
+  std::vector<std::pair<Eigen::Vector3d, btCollisionShape*>> box_children;  // by size
+  std::vector<std::unique_ptr<btCompoundShape>> compounds;
   std::vector<std::unique_ptr<Partition>> partitions;
   std::vector<std::unique_ptr<btRigidBody>> bodies;
   std::vector<int> partition_of;
@@ -69,6 +78,23 @@ struct BulletWorld::Impl {
     shape->setMargin(kCollisionMargin);
     shapes.push_back(std::move(shape));
     return shapes.back().get();
+  }
+
+  btCollisionShape* ChildFor(const StaticShape& shape) {
+    if (shape.kind == StaticShape::Kind::kBox) {
+      for (const auto& [size, child] : box_children) {
+        if (size == shape.size_m) return child;
+      }
+      auto box = std::make_unique<btBoxShape>(ToBt(shape.size_m * 0.5));
+      box->setMargin(kCollisionMargin);
+      box_children.emplace_back(shape.size_m, box.get());
+      static_children.push_back(std::move(box));
+      return static_children.back().get();
+    }
+    auto cylinder = std::make_unique<btCylinderShapeZ>(ToBt(shape.size_m * 0.5));
+    cylinder->setMargin(kCollisionMargin);
+    static_children.push_back(std::move(cylinder));
+    return static_children.back().get();
   }
 
   ~Impl() {
@@ -190,6 +216,76 @@ void BulletWorld::MoveBody(int body, int partition) {
   src.members.erase(std::find(src.members.begin(), src.members.end(), body));
   dst.members.insert(std::lower_bound(dst.members.begin(), dst.members.end(), body), body);
   impl_->partition_of[body] = partition;
+}
+
+void BulletWorld::AddStatic(const std::vector<StaticShape>& shapes, int obstacle, double chunk_m) {
+  if (obstacle < 0) throw std::invalid_argument("obstacle indices start at 0");
+  if (!(chunk_m > 0)) throw std::invalid_argument("chunk size must be positive");
+  // Group the shapes by the chunk cell their centre falls in.
+  std::vector<std::pair<std::array<std::int64_t, 3>, int>> cells;
+  cells.reserve(shapes.size());
+  for (int i = 0; i < static_cast<int>(shapes.size()); ++i) {
+    const Eigen::Vector3d c = shapes[i].center_W / chunk_m;
+    cells.push_back({{static_cast<std::int64_t>(std::floor(c.x())),
+                      static_cast<std::int64_t>(std::floor(c.y())),
+                      static_cast<std::int64_t>(std::floor(c.z()))},
+                     i});
+  }
+  std::sort(cells.begin(), cells.end());
+  for (std::size_t begin = 0; begin < cells.size();) {
+    std::size_t end = begin;
+    while (end < cells.size() && cells[end].first == cells[begin].first) ++end;
+    // The compound's origin is its cell's corner; children are placed relative to it.
+    const Eigen::Vector3d origin =
+        Eigen::Vector3d(cells[begin].first[0], cells[begin].first[1], cells[begin].first[2]) *
+        chunk_m;
+    auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/true,
+                                                      static_cast<int>(end - begin));
+    for (std::size_t k = begin; k < end; ++k) {
+      const StaticShape& shape = shapes[cells[k].second];
+      const btTransform local(
+          btQuaternion(shape.q_WS.x(), shape.q_WS.y(), shape.q_WS.z(), shape.q_WS.w()),
+          ToBt(shape.center_W - origin));
+      compound->addChildShape(local, impl_->ChildFor(shape));
+    }
+    for (auto& partition : impl_->partitions) {
+      auto object = std::make_unique<btCollisionObject>();
+      object->setCollisionShape(compound.get());
+      object->setWorldTransform(btTransform(btQuaternion::getIdentity(), ToBt(origin)));
+      object->setCollisionFlags(object->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+      object->setFriction(0.6);
+      object->setUserIndex(ContactPair::ObstacleCode(obstacle));
+      partition->world.addCollisionObject(
+          object.get(), btBroadphaseProxy::StaticFilter,
+          btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+      partition->statics.push_back(std::move(object));
+    }
+    impl_->compounds.push_back(std::move(compound));
+    begin = end;
+  }
+}
+
+int BulletWorld::num_static_objects() const {
+  return static_cast<int>(impl_->partitions.front()->statics.size());
+}
+
+RayHit BulletWorld::CastRay(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W) const {
+  // Static geometry is in every partition; partition 0's world answers. Only static objects
+  // are hit: the ray ignores vehicles.
+  const btVector3 from = ToBt(from_W), to = ToBt(to_W);
+  btCollisionWorld::ClosestRayResultCallback callback(from, to);
+  callback.m_collisionFilterGroup = btBroadphaseProxy::DefaultFilter;
+  callback.m_collisionFilterMask = btBroadphaseProxy::StaticFilter;
+  impl_->partitions.front()->world.rayTest(from, to, callback);
+  RayHit hit;
+  if (!callback.hasHit()) return hit;
+  hit.hit = true;
+  hit.p_W = ToEigen(callback.m_hitPointWorld);
+  hit.normal_W = ToEigen(callback.m_hitNormalWorld);
+  hit.distance_m = (hit.p_W - from_W).norm();
+  const int code = callback.m_collisionObject->getUserIndex();
+  hit.obstacle = code == ContactPair::kGround ? -1 : ContactPair::ObstacleIndex(code);
+  return hit;
 }
 
 void BulletWorld::SetWrench(int body, const Eigen::Vector3d& f_W, const Eigen::Vector3d& tau_W) {

@@ -16,6 +16,24 @@ struct WorldConfig {
   double ground_restitution = 0.0;             // -
 };
 
+// Static geometry: a box or an upright cylinder (axis along the shape's z), posed in the world.
+struct StaticShape {
+  enum class Kind { kBox, kCylinder };
+  Kind kind = Kind::kBox;
+  Eigen::Vector3d center_W = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_WS = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();  // box edges; cylinder: (2 r, 2 r, height)
+};
+
+// Ray hit against the static geometry.
+struct RayHit {
+  bool hit = false;
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal_W = Eigen::Vector3d::Zero();
+  double distance_m = 0;
+  int obstacle = -1;  // obstacle index, or -1 for the ground
+};
+
 // A rigid box body whose origin is its centre of gravity.
 struct BodySpec {
   double mass_kg = 0.0;
@@ -34,11 +52,14 @@ struct BodyState {
   Eigen::Vector3d w_B = Eigen::Vector3d::Zero();  // angular velocity in the body frame, rad/s
 };
 
-// Something a body touched during the last step. Bodies are indices; kGround for the plane.
+// Something a body touched during the last step. Bodies are indices >= 0; the ground is
+// kGround and static obstacle k is ObstacleCode(k), both negative, always in body_a.
 struct ContactPair {
   static constexpr int kGround = -1;
+  static constexpr int ObstacleCode(int obstacle) { return -2 - obstacle; }
+  static constexpr int ObstacleIndex(int code) { return -2 - code; }
   int body_a = 0;
-  int body_b = 0;         // body_a < body_b, or kGround in body_a
+  int body_b = 0;         // body_a < body_b
   double impulse_Ns = 0;  // sum of the normal impulses of the pair's contact points
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  // one contact point
 };
@@ -65,6 +86,15 @@ class BulletWorld {
   int partition_of(int body) const;
   // The bodies of a partition, in ascending index order.
   const std::vector<int>& members(int partition) const;
+  // Adds static obstacle `obstacle` (its index in contacts: ContactPair::ObstacleCode) made of
+  // these shapes to every partition. Shapes are grouped into compounds of about chunk_m: one
+  // compound of a whole map makes Bullet test every child against each drone inside its bounding
+  // box, separate static objects cost per object and step; chunks of 0.5-1 m cost neither.
+  void AddStatic(const std::vector<StaticShape>& shapes, int obstacle, double chunk_m = 0.75);
+  int num_static_objects() const;
+  // The first static surface (ground or obstacle) along the segment from_W -> to_W.
+  RayHit CastRay(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W) const;
+
   // Moves a body to another partition, keeping its state exactly; not during a step.
   void MoveBody(int body, int partition);
 

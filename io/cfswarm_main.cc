@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "io/bench.h"
+#include "io/map_tool.h"
 #include "io/runner.h"
 
 namespace {
@@ -17,6 +18,8 @@ constexpr const char* kHelp =
 Usage:
   cfswarm run SCENARIO.yaml [options]   run a scenario headless
   cfswarm bench [options]               measure speed for a range of swarm sizes and threads
+  cfswarm map build DESC.yaml -o OUT.bt  build an OctoMap obstacle map from a description
+  cfswarm map stats FILE.bt|FILE.ot     print a map's statistics (cfswarm map --help)
   cfswarm --help | --version
 
 run options:
@@ -187,5 +190,6 @@ int main(int argc, char** argv) {
   }
   if (command == "run") return Run(argc, argv);
   if (command == "bench") return Bench(argc, argv);
+  if (command == "map") return cfswarm::RunMapTool(std::vector<std::string>(argv + 2, argv + argc));
   Usage("unknown command '" + command + "'");
 }

@@ -115,7 +115,7 @@ void ContactLog::Write(const Swarm& swarm) {
     AppendNumber(&line, static_cast<double>(e.tick) / swarm.clock().rate_hz);
     for (int body : {e.vehicle_a, e.vehicle_b}) {
       line += ',';
-      line += body == ContactPair::kGround ? std::string("ground") : swarm.vehicle(body).id();
+      line += swarm.BodyName(body);
     }
     for (double x : {e.impulse_Ns, e.p_W.x(), e.p_W.y(), e.p_W.z()}) {
       line += ',';

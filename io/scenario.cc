@@ -1,11 +1,13 @@
 #include "io/scenario.h"
 
 #include <cmath>
+#include <filesystem>
 #include <set>
 
 #include "io/param_files.h"
 #include "io/yaml_params.h"
 #include "vehicles/params_schema.h"
+#include "worlds/occupancy_map.h"
 
 namespace cfswarm {
 namespace {
@@ -549,6 +551,141 @@ std::vector<VehicleSpec> ExpandGroup(const VehicleGroup& group, int physics_rate
   return specs;
 }
 
+// World keys, inline under `world:` or at the top of a world file.
+void ReadWorld(const Reader& r, const YAML::Node& w, const std::string& at, int physics_rate_hz,
+               WorldSpec* world) {
+  r.Keys(w, at.empty() ? "(top level)" : at, {"gravity", "ground", "bounds", "wind", "obstacles"});
+  const Clock clock{physics_rate_hz, 0};
+  if (w["gravity"]) world->physics.gravity_W = r.Vector3(w["gravity"], Reader::Join(at, "gravity"));
+  if (w["ground"]) world->physics.ground = r.Bool(w["ground"], Reader::Join(at, "ground"));
+  if (const YAML::Node b = w["bounds"]) {
+    const std::string bat = Reader::Join(at, "bounds");
+    r.Keys(b, bat, {"min", "max"});
+    if (!b["min"] || !b["max"]) r.Fail(b, bat, "bounds need 'min' and 'max' [x, y, z] (m)");
+    world->bounds_min_W = r.Vector3(b["min"], Reader::Join(bat, "min"));
+    world->bounds_max_W = r.Vector3(b["max"], Reader::Join(bat, "max"));
+    if ((world->bounds_min_W.array() >= world->bounds_max_W.array()).any()) {
+      r.Fail(b, bat, "'min' must be below 'max' on every axis");
+    }
+    world->has_bounds = true;
+  }
+  if (const YAML::Node wind = w["wind"]) {
+    const std::string wat = Reader::Join(at, "wind");
+    if (wind.IsSequence()) {
+      world->wind.velocity_W = r.Vector3(wind, wat);  // shorthand: a constant wind velocity
+    } else {
+      r.Keys(wind, wat, {"velocity", "force", "gust"});
+      if (wind["velocity"])
+        world->wind.velocity_W = r.Vector3(wind["velocity"], Reader::Join(wat, "velocity"));
+      if (wind["force"]) world->wind.force_W = r.Vector3(wind["force"], Reader::Join(wat, "force"));
+      if (const YAML::Node g = wind["gust"]) {
+        const std::string gat = Reader::Join(wat, "gust");
+        r.Keys(g, gat, {"start", "duration", "velocity", "force"});
+        if (!g["start"] || !g["duration"])
+          r.Fail(g, gat, "a gust needs 'start' and 'duration' (s)");
+        world->wind.gust_start =
+            clock.TickAt(r.Number(g["start"], Reader::Join(gat, "start"), 0.0));
+        world->wind.gust_end =
+            world->wind.gust_start +
+            clock.TickAt(r.Number(g["duration"], Reader::Join(gat, "duration"), 0.0));
+        if (g["velocity"])
+          world->wind.gust_velocity_W = r.Vector3(g["velocity"], Reader::Join(gat, "velocity"));
+        if (g["force"])
+          world->wind.gust_force_W = r.Vector3(g["force"], Reader::Join(gat, "force"));
+      }
+    }
+  }
+  if (const YAML::Node list = w["obstacles"]) {
+    const std::string oat = Reader::Join(at, "obstacles");
+    for (std::size_t i = 0; i < r.Sequence(list, oat).size(); ++i) {
+      const YAML::Node& o = list[i];
+      const std::string iat = Reader::Index(oat, i);
+      r.Keys(o, iat, {"octomap", "box", "cylinder", "pose", "name"});
+      ObstacleSpec obstacle;
+      // The pose [x, y, z] or [x, y, z, yaw] of the obstacle's frame in the world.
+      Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+      double yaw = 0;
+      if (o["pose"]) ReadSpawn(r, o["pose"], Reader::Join(iat, "pose"), &offset, &yaw);
+      const Eigen::Quaterniond q(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+      const int kinds = (o["octomap"] ? 1 : 0) + (o["box"] ? 1 : 0) + (o["cylinder"] ? 1 : 0);
+      if (kinds != 1)
+        r.Fail(o, iat, "an obstacle is one of 'octomap' (a .bt or .ot file), 'box' or 'cylinder'");
+      if (o["octomap"]) {
+        const std::string file = r.String(o["octomap"], Reader::Join(iat, "octomap"));
+        // A bare name is a shipped map (worlds/maps/NAME.bt); anything else a path relative to
+        // the file that names it.
+        std::filesystem::path map_file(file);
+        if (file.find('/') == std::string::npos && map_file.extension().empty()) {
+          map_file = std::filesystem::path(DataDir()) / "worlds" / "maps" / (file + ".bt");
+        } else if (map_file.is_relative()) {
+          map_file = std::filesystem::path(r.file()).parent_path() / map_file;
+        }
+        const std::string map_path = map_file.lexically_normal().string();
+        std::vector<OccupiedVoxel> voxels;
+        try {
+          voxels = OccupancyMap::Load(map_path).OccupiedLeaves();
+        } catch (const MapError& e) {
+          r.Fail(o["octomap"], Reader::Join(iat, "octomap"), e.what());
+        }
+        for (const OccupiedVoxel& v : voxels) {
+          StaticShape shape;
+          shape.center_W = offset + q * v.center_W;
+          shape.q_WS = q;
+          shape.size_m = Eigen::Vector3d::Constant(v.size_m);
+          obstacle.shapes.push_back(shape);
+        }
+        obstacle.voxels = voxels.size();
+        obstacle.name = std::filesystem::path(map_path).filename().string();
+      } else if (o["box"]) {
+        const YAML::Node b = o["box"];
+        const std::string bat = Reader::Join(iat, "box");
+        r.Keys(b, bat, {"center", "size"});
+        if (!b["size"]) r.Fail(b, bat, "a box needs 'size' [x, y, z] (m)");
+        StaticShape shape;
+        shape.size_m = r.Vector3(b["size"], Reader::Join(bat, "size"));
+        if ((shape.size_m.array() <= 0).any())
+          r.Fail(b["size"], Reader::Join(bat, "size"), "sizes must be positive");
+        const Eigen::Vector3d c = b["center"] ? r.Vector3(b["center"], Reader::Join(bat, "center"))
+                                              : Eigen::Vector3d::Zero();
+        shape.center_W = offset + q * c;
+        shape.q_WS = q;
+        obstacle.shapes.push_back(shape);
+        obstacle.name = "box " + std::to_string(i);
+      } else {
+        const YAML::Node c = o["cylinder"];
+        const std::string cat = Reader::Join(iat, "cylinder");
+        r.Keys(c, cat, {"center", "radius", "height"});
+        if (!c["radius"] || !c["height"])
+          r.Fail(c, cat, "a cylinder needs 'radius' and 'height' (m)");
+        const double radius = r.Number(c["radius"], Reader::Join(cat, "radius"), 1e-3, 1e4);
+        const double height = r.Number(c["height"], Reader::Join(cat, "height"), 1e-3, 1e4);
+        StaticShape shape;
+        shape.kind = StaticShape::Kind::kCylinder;
+        shape.size_m = {2 * radius, 2 * radius, height};
+        const Eigen::Vector3d center = c["center"]
+                                           ? r.Vector3(c["center"], Reader::Join(cat, "center"))
+                                           : Eigen::Vector3d::Zero();
+        shape.center_W = offset + q * center;
+        shape.q_WS = q;
+        obstacle.shapes.push_back(shape);
+        obstacle.name = "cylinder " + std::to_string(i);
+      }
+      if (o["name"]) obstacle.name = r.String(o["name"], Reader::Join(iat, "name"));
+      // Everything must lie inside the world's bounds.
+      if (world->has_bounds) {
+        for (const StaticShape& shape : obstacle.shapes) {
+          const Eigen::Vector3d half = shape.size_m / 2;
+          if (((shape.center_W - half).array() < world->bounds_min_W.array()).any() ||
+              ((shape.center_W + half).array() > world->bounds_max_W.array()).any()) {
+            r.Fail(o, iat, "'" + obstacle.name + "' reaches outside the world's bounds");
+          }
+        }
+      }
+      world->obstacles.push_back(std::move(obstacle));
+    }
+  }
+}
+
 Scenario LoadScenario(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path);
   Reader r(path);
@@ -569,10 +706,18 @@ Scenario LoadScenario(const std::string& path) {
     config.physics_partitions = r.Integer(root["physics_partitions"], "physics_partitions", 1, 64);
   }
   if (const YAML::Node w = root["world"]) {
-    r.Keys(w, "world", {"gravity", "ground", "wind"});
-    if (w["gravity"]) config.world.physics.gravity_W = r.Vector3(w["gravity"], "world.gravity");
-    if (w["ground"]) config.world.physics.ground = r.Bool(w["ground"], "world.ground");
-    if (w["wind"]) config.world.wind_W = r.Vector3(w["wind"], "world.wind");
+    if (w.IsScalar()) {
+      // A world file, relative to the scenario.
+      std::string world_path;
+      const std::string name = w.Scalar();
+      if (!FindParamFile(name, "worlds", path, &world_path)) {
+        r.Fail(w, "world", "no world file '" + name + "' (looked for " + world_path + ")");
+      }
+      const YAML::Node file_root = LoadYamlFile(world_path);
+      ReadWorld(Reader(world_path), file_root, "", config.physics_rate_hz, &config.world);
+    } else {
+      ReadWorld(r, w, "world", config.physics_rate_hz, &config.world);
+    }
   }
   if (const YAML::Node c = root["crash"]) {
     r.Keys(c, "crash", {"policy", "ground_speed"});

@@ -48,6 +48,7 @@ bool NaturalLess(const std::string& a, const std::string& b) {
 
 Swarm::Swarm(SwarmConfig config, int num_threads) : config_(std::move(config)), pool_(num_threads) {
   clock_.rate_hz = config_.physics_rate_hz;
+  contact_gap_ticks_ = std::max<Tick>(1, config_.physics_rate_hz / 20);
   clock_.tick = 0;
   auto& specs = config_.vehicles;
   std::sort(specs.begin(), specs.end(),
@@ -88,6 +89,9 @@ Swarm::Swarm(SwarmConfig config, int num_threads) : config_(std::move(config)), 
     bodies.push_back(body);
   }
   world_->AddBodies(bodies, partition_);
+  for (std::size_t k = 0; k < config_.world.obstacles.size(); ++k) {
+    world_->AddStatic(config_.world.obstacles[k].shapes, static_cast<int>(k));
+  }
   for (std::size_t i = 0; i < n; ++i) truth_[0][i] = world_->State(static_cast<int>(i));
   all_indices_.resize(n);
   std::iota(all_indices_.begin(), all_indices_.end(), 0);
@@ -97,6 +101,12 @@ Swarm::Swarm(SwarmConfig config, int num_threads) : config_(std::move(config)), 
 }
 
 Swarm::~Swarm() = default;
+
+std::string Swarm::BodyName(int body) const {
+  if (body == ContactPair::kGround) return "ground";
+  if (body < 0) return config_.world.obstacles[ContactPair::ObstacleIndex(body)].name;
+  return vehicles_[body]->id();
+}
 
 int Swarm::IndexOf(const std::string& id) const {
   for (int i = 0; i < size(); ++i) {
@@ -108,10 +118,12 @@ int Swarm::IndexOf(const std::string& id) const {
 void Swarm::PhysicsStage(int partition, Tick tick, int cur, int nxt) {
   const std::vector<int>& members = world_->members(partition);
   const std::vector<BodyState>& truth = truth_[cur];
+  const Eigen::Vector3d wind_W = config_.world.wind.Velocity(tick);
+  const Eigen::Vector3d wind_force_W = config_.world.wind.Force(tick);
   for (int i : members) {
     Eigen::Vector3d f_W, tau_W;
-    physics_[i].BodyWrench(truth[i], tick, omega_[cur][i], config_.world.wind_W, &f_W, &tau_W);
-    world_->SetWrench(i, f_W, tau_W);
+    physics_[i].BodyWrench(truth[i], tick, omega_[cur][i], wind_W, &f_W, &tau_W);
+    world_->SetWrench(i, f_W + wind_force_W, tau_W);
   }
   world_->StepPartition(partition);
   std::vector<BodyState>& next = truth_[nxt];
@@ -149,19 +161,29 @@ void Swarm::VehicleStage(Tick tick, int cur, int nxt, int thread) {
 void Swarm::ContactStage() {
   new_contacts_.clear();
   touching_next_.clear();
-  for (const ContactPair& pair : world_->contacts()) {
-    touching_next_.emplace_back(pair.body_a, pair.body_b);
-    // Both lists are sorted: a pair not touching after the previous step is a new contact.
-    if (std::binary_search(touching_.begin(), touching_.end(),
-                           std::make_pair(pair.body_a, pair.body_b))) {
-      continue;
+  const Tick now = clock_.tick + 1;
+  const std::vector<ContactPair>& pairs = world_->contacts();
+  for (std::size_t k = 0; k < pairs.size();) {
+    // A pair may touch through several manifolds (one per child of a map's compound): one
+    // contact, with their impulses summed.
+    ContactPair pair = pairs[k];
+    for (++k; k < pairs.size() && pairs[k].body_a == pair.body_a && pairs[k].body_b == pair.body_b;
+         ++k) {
+      pair.impulse_Ns += pairs[k].impulse_Ns;
     }
-    ContactEvent event{clock_.tick + 1, pair.body_a, pair.body_b, pair.impulse_Ns, pair.p_W, false};
+    const std::pair<int, int> key(pair.body_a, pair.body_b);
+    touching_next_.push_back({key, now});
+    // A pair is a new contact unless it touched within the last contact_gap_ticks_: a body resting
+    // on or sliding along a surface loses and regains contact points from step to step.
+    const auto it =
+        std::lower_bound(touching_.begin(), touching_.end(), std::make_pair(key, Tick{0}));
+    if (it != touching_.end() && it->first == key) continue;
+    ContactEvent event{now, pair.body_a, pair.body_b, pair.impulse_Ns, pair.p_W, false};
     if (pair.body_a == ContactPair::kGround) {
       const double mass = vehicles_[pair.body_b]->params().mass_kg;
       event.crash = pair.impulse_Ns / mass > config_.crash.ground_speed_mps;
     } else {
-      event.crash = true;
+      event.crash = true;  // another drone or an obstacle
     }
     if (event.crash) {
       ++crash_count_;
@@ -171,6 +193,14 @@ void Swarm::ContactStage() {
     }
     ++contact_count_;
     new_contacts_.push_back(event);
+  }
+  // Pairs touching now, and those that touched recently enough to still count.
+  for (const auto& [key, last] : touching_) {
+    if (now - last < contact_gap_ticks_) {
+      const auto it = std::lower_bound(touching_next_.begin(), touching_next_.end(),
+                                       std::make_pair(key, Tick{0}));
+      if (it == touching_next_.end() || it->first != key) touching_next_.insert(it, {key, last});
+    }
   }
   std::swap(touching_, touching_next_);
 }
@@ -214,6 +244,15 @@ void Swarm::Step() {
   const auto serial_start = timing_ ? SteadyClock::now() : SteadyClock::time_point();
   world_->GatherContacts();
   ContactStage();
+  if (config_.world.has_bounds) {
+    const std::vector<BodyState>& next = truth_[nxt];
+    for (int i = 0; i < size(); ++i) {
+      const Eigen::Vector3d& p = next[i].p_W;
+      const bool outside = (p.array() < config_.world.bounds_min_W.array()).any() ||
+                           (p.array() > config_.world.bounds_max_W.array()).any();
+      if (outside && vehicles_[i]->status() == VehicleStatus::kOk) vehicles_[i]->SetOutOfBounds();
+    }
+  }
   for (int i = 0; i < size(); ++i) {
     if (non_finite_[i] && vehicles_[i]->status() != VehicleStatus::kNonFinite) {
       vehicles_[i]->SetNonFinite();

@@ -75,6 +75,12 @@ class Swarm {
   int partition_of(int i) const { return world_->partition_of(i); }
   const Vehicle& vehicle(int i) const { return *vehicles_[i]; }
   int IndexOf(const std::string& id) const;  // -1 when unknown
+  // A contact party's name: a vehicle id, "ground", or an obstacle's name.
+  std::string BodyName(int body) const;
+  // The first static surface along a segment (a read-only view for sensors and planners).
+  RayHit CastRay(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W) const {
+    return world_->CastRay(from_W, to_W);
+  }
   // The true state and rotor speeds at the current tick.
   const BodyState& state(int i) const { return truth_[Parity()][i]; }
   const RotorSpeeds& rotor_speeds(int i) const { return omega_[Parity()][i]; }
@@ -122,8 +128,11 @@ class Swarm {
   std::vector<double> stack_cpu_s_;    // per thread
   std::vector<double> physics_cpu_s_;  // per thread
 
-  std::vector<std::pair<int, int>> touching_;  // pairs in contact after the previous step
-  std::vector<std::pair<int, int>> touching_next_;
+  // Pairs in contact recently, with the last tick they touched, sorted by pair. A pair apart for
+  // less than contact_gap_ticks_ (50 ms) is still the same contact.
+  Tick contact_gap_ticks_ = 50;
+  std::vector<std::pair<std::pair<int, int>, Tick>> touching_;
+  std::vector<std::pair<std::pair<int, int>, Tick>> touching_next_;
   std::vector<ContactEvent> new_contacts_;
   std::int64_t contact_count_ = 0;
   std::int64_t crash_count_ = 0;

@@ -30,6 +30,8 @@ const char* ToString(VehicleStatus status) {
       return "ok";
     case VehicleStatus::kCrashed:
       return "crashed";
+    case VehicleStatus::kOutOfBounds:
+      return "out_of_bounds";
     case VehicleStatus::kNonFinite:
       return "non_finite";
   }

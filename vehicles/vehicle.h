@@ -67,7 +67,7 @@ class VehiclePhysics {
   std::vector<Disturbance> disturbances_;
 };
 
-enum class VehicleStatus : std::uint8_t { kOk, kCrashed, kNonFinite };
+enum class VehicleStatus : std::uint8_t { kOk, kCrashed, kOutOfBounds, kNonFinite };
 const char* ToString(VehicleStatus status);
 
 class Vehicle {
@@ -104,6 +104,11 @@ class Vehicle {
     motors_off_ = motors_off_ || motors_off;
   }
   void SetNonFinite() { status_ = VehicleStatus::kNonFinite; }
+  // Left the world's bounds: the motors stop for good.
+  void SetOutOfBounds() {
+    status_ = VehicleStatus::kOutOfBounds;
+    motors_off_ = true;
+  }
 
  private:
   std::string id_;

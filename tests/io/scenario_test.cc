@@ -450,7 +450,7 @@ vehicles:
   CHECK(s.swarm.seed == 42);
   CHECK(s.swarm.world.physics.gravity_W == Eigen::Vector3d(0, 0, -9.8));
   CHECK_FALSE(s.swarm.world.physics.ground);
-  CHECK(s.swarm.world.wind_W == Eigen::Vector3d(1, 0.5, 0));
+  CHECK(s.swarm.world.wind.velocity_W == Eigen::Vector3d(1, 0.5, 0));
   CHECK(s.swarm.crash.motors_off);
   CHECK(s.swarm.crash.ground_speed_mps == 2.0);
   CHECK(s.log.rate_hz == 20);
