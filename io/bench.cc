@@ -10,6 +10,9 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <unordered_set>
+
+#include "engine/random.h"
 
 #include "io/input_error.h"
 #include "io/param_files.h"
@@ -28,14 +31,51 @@ double ResidentKiB(const char* field) {
   return 0;
 }
 
-BenchResult RunCase(const Scenario& scenario, int vehicles, int threads, double seconds) {
+// Clutter: `count` distinct 5 cm voxels at random in the swarm's footprint (1 m around it),
+// from the ground to 0.8 m, under drones hovering at 1 m: the broadphase sees them all.
+ObstacleSpec Clutter(int count, const std::vector<VehicleSpec>& vehicles) {
+  ObstacleSpec obstacle;
+  obstacle.name = "clutter";
+  if (count == 0) return obstacle;
+  Eigen::Vector3d lo = vehicles.front().spawn_p_W, hi = lo;
+  for (const auto& v : vehicles) {
+    lo = lo.cwiseMin(v.spawn_p_W);
+    hi = hi.cwiseMax(v.spawn_p_W);
+  }
+  constexpr double kVoxel = 0.05;
+  const Eigen::Vector3i cells(static_cast<int>((hi.x() - lo.x() + 2) / kVoxel),
+                              static_cast<int>((hi.y() - lo.y() + 2) / kVoxel), 16);
+  Rng rng(12345);
+  std::unordered_set<std::int64_t> taken;
+  while (static_cast<int>(taken.size()) < count &&
+         taken.size() < static_cast<std::size_t>(cells.prod())) {
+    const std::int64_t ix = static_cast<std::int64_t>(rng.NextU64() % cells.x());
+    const std::int64_t iy = static_cast<std::int64_t>(rng.NextU64() % cells.y());
+    const std::int64_t iz = static_cast<std::int64_t>(rng.NextU64() % cells.z());
+    if (!taken.insert((ix * cells.y() + iy) * cells.z() + iz).second) continue;
+    StaticShape shape;
+    shape.center_W = Eigen::Vector3d(lo.x() - 1 + (ix + 0.5) * kVoxel, lo.y() - 1 + (iy + 0.5) * kVoxel,
+                                     (iz + 0.5) * kVoxel);
+    shape.size_m = Eigen::Vector3d::Constant(kVoxel);
+    obstacle.shapes.push_back(shape);
+  }
+  obstacle.voxels = obstacle.shapes.size();
+  return obstacle;
+}
+
+BenchResult RunCase(const Scenario& scenario, int vehicles, int threads, int voxels, double seconds) {
   const double rss_before = ResidentKiB("VmRSS:");
   VehicleGroup group = scenario.groups.front();
   group.formation.count = vehicles;
   group.formation.columns = 0;
   SwarmConfig config = scenario.swarm;
   config.vehicles = ExpandGroup(group, config.physics_rate_hz);
+  config.world.obstacles.push_back(Clutter(voxels, config.vehicles));
+  // The memory of the vehicles alone, measured apart from the map's.
+  const auto setup_start = std::chrono::steady_clock::now();
   Swarm swarm(std::move(config), threads);
+  const double setup_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
   swarm.EnableStageTiming(true);
   // Small swarms run longer, so that every case has at least kMinVehicleSteps to time.
   constexpr double kMinVehicleSteps = 1e6;
@@ -48,6 +88,8 @@ BenchResult RunCase(const Scenario& scenario, int vehicles, int threads, double 
   BenchResult r;
   r.vehicles = vehicles;
   r.threads = threads;
+  r.voxels = voxels;
+  r.setup_s = setup_s;
   r.sim_s = swarm.clock().seconds();
   r.wall_s = wall_s;
   const double vehicle_steps = static_cast<double>(ticks) * vehicles;
@@ -59,7 +101,7 @@ BenchResult RunCase(const Scenario& scenario, int vehicles, int threads, double 
 }
 
 // Each case runs in its own process, so that memory and caches of one case never flatter the next.
-bool RunIsolated(const Scenario& scenario, int vehicles, int threads, double seconds,
+bool RunIsolated(const Scenario& scenario, int vehicles, int threads, int voxels, double seconds,
                  BenchResult* out) {
   int fds[2];
   if (pipe(fds) != 0) return false;
@@ -67,7 +109,7 @@ bool RunIsolated(const Scenario& scenario, int vehicles, int threads, double sec
   if (pid < 0) return false;
   if (pid == 0) {
     close(fds[0]);
-    BenchResult r = RunCase(scenario, vehicles, threads, seconds);
+    BenchResult r = RunCase(scenario, vehicles, threads, voxels, seconds);
     const ssize_t written = write(fds[1], &r, sizeof(r));
     _exit(written == static_cast<ssize_t>(sizeof(r)) ? 0 : 1);
   }
@@ -95,23 +137,27 @@ int RunBench(const BenchOptions& options) {
                  "cfswarm bench: %s, full stack, %d Hz, %.1f simulated s per case (at least 10^6 "
                  "vehicle-steps), no logging\n",
                  path.c_str(), rate, options.seconds);
-    std::fprintf(stdout, "%9s %7s %8s %8s %10s %14s %9s %9s %9s %9s %11s\n", "vehicles", "threads",
-                 "sim_s", "wall_s", "rtf", "veh-steps/s", "us/step", "stack_us", "bullet_us",
-                 "rest_us", "KiB/vehicle");
+    std::fprintf(stdout, "%9s %7s %8s %8s %8s %10s %14s %9s %9s %9s %9s %11s %8s\n", "vehicles",
+                 "threads", "voxels", "sim_s", "wall_s", "rtf", "veh-steps/s", "us/step", "stack_us",
+                 "bullet_us", "rest_us", "KiB/vehicle", "setup_s");
     std::vector<BenchResult> results;
-    for (int n : options.vehicles) {
-      for (int t : options.threads) {
-        BenchResult r;
-        if (!RunIsolated(scenario, n, t, options.seconds, &r)) {
-          std::fprintf(stderr, "cfswarm bench: the case %d vehicles x %d threads failed\n", n, t);
-          return 1;
+    for (int voxels : options.voxels) {
+      for (int n : options.vehicles) {
+        for (int t : options.threads) {
+          BenchResult r;
+          if (!RunIsolated(scenario, n, t, voxels, options.seconds, &r)) {
+            std::fprintf(stderr, "cfswarm bench: the case %d vehicles x %d threads failed\n", n, t);
+            return 1;
+          }
+          const double us = 1e6 * r.wall_s / (r.sim_s * rate * n);
+          std::fprintf(stdout,
+                       "%9d %7d %8d %8.2f %8.3f %10.1f %14.4g %9.3f %9.3f %9.3f %9.3f %11.2f %8.3f\n",
+                       n, t, voxels, r.sim_s, r.wall_s, r.real_time_factor(),
+                       r.vehicle_steps_per_s(rate), us, r.stack_us, r.physics_us, r.serial_us,
+                       r.memory_kib_per_vehicle, r.setup_s);
+          std::fflush(stdout);
+          results.push_back(r);
         }
-        const double us = 1e6 * r.wall_s / (r.sim_s * rate * n);
-        std::fprintf(stdout, "%9d %7d %8.2f %8.3f %10.1f %14.4g %9.3f %9.3f %9.3f %9.3f %11.2f\n",
-                     n, t, r.sim_s, r.wall_s, r.real_time_factor(), r.vehicle_steps_per_s(rate), us,
-                     r.stack_us, r.physics_us, r.serial_us, r.memory_kib_per_vehicle);
-        std::fflush(stdout);
-        results.push_back(r);
       }
     }
     if (!options.json_path.empty()) {
@@ -121,6 +167,7 @@ int RunBench(const BenchOptions& options) {
       for (std::size_t i = 0; i < results.size(); ++i) {
         const BenchResult& r = results[i];
         json << "  {\"vehicles\": " << r.vehicles << ", \"threads\": " << r.threads
+             << ", \"voxels\": " << r.voxels << ", \"setup_s\": " << r.setup_s
              << ", \"sim_s\": " << r.sim_s << ", \"wall_s\": " << r.wall_s
              << ", \"real_time_factor\": " << r.real_time_factor()
              << ", \"vehicle_steps_per_s\": " << r.vehicle_steps_per_s(rate)

@@ -42,6 +42,8 @@ bench options:
   --threads LIST        thread counts (default 1,2)
   --seconds S           simulated seconds per case (default 2)
   --scenario FILE       the scenario whose first swarm is replicated (default scenarios/swarm_1000.yaml)
+  --voxels LIST         occupied 5 cm voxels of static clutter under the swarm (default 0), e.g.
+                        0,10000,100000: the cost of obstacle maps
   --json FILE           also write the results as JSON
 
 Exit status: 0 success, 1 the simulation failed (a vehicle's state went non-finite), 2 bad input.
@@ -166,6 +168,12 @@ int Bench(int argc, char** argv) {
       options.seconds = ParseDouble(flag, args.Value(flag), 1e-3);
     } else if (flag == "--scenario") {
       options.scenario = args.Value(flag);
+    } else if (flag == "--voxels") {
+      options.voxels.clear();
+      for (const auto& part : Split(args.Value(flag))) {
+        options.voxels.push_back(static_cast<int>(ParseInt(flag, part, 0)));
+      }
+      if (options.voxels.empty()) Usage(flag + " needs a comma-separated list");
     } else if (flag == "--json") {
       options.json_path = args.Value(flag);
     } else {
