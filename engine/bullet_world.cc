@@ -288,6 +288,30 @@ RayHit BulletWorld::CastRay(const Eigen::Vector3d& from_W, const Eigen::Vector3d
   return hit;
 }
 
+bool BulletWorld::InsideStatic(const Eigen::Vector3d& p_W) const {
+  // A tiny probe sphere, tested against the static objects of partition 0.
+  struct Callback : btCollisionWorld::ContactResultCallback {
+    bool inside = false;
+    btScalar addSingleResult(btManifoldPoint& point, const btCollisionObjectWrapper* a, int, int,
+                             const btCollisionObjectWrapper* b, int, int) override {
+      const int code_a = a->getCollisionObject()->getUserIndex();
+      const int code_b = b->getCollisionObject()->getUserIndex();
+      const bool obstacle = code_a < ContactPair::kGround || code_b < ContactPair::kGround;
+      if (obstacle && point.getDistance() < 0) inside = true;
+      return 0;
+    }
+  };
+  btSphereShape probe_shape(1e-4);
+  btCollisionObject probe;
+  probe.setCollisionShape(&probe_shape);
+  probe.setWorldTransform(btTransform(btQuaternion::getIdentity(), ToBt(p_W)));
+  Callback callback;
+  callback.m_collisionFilterGroup = btBroadphaseProxy::DefaultFilter;
+  callback.m_collisionFilterMask = btBroadphaseProxy::StaticFilter;
+  impl_->partitions.front()->world.contactTest(&probe, callback);
+  return callback.inside;
+}
+
 void BulletWorld::SetWrench(int body, const Eigen::Vector3d& f_W, const Eigen::Vector3d& tau_W) {
   btRigidBody* b = impl_->bodies[body].get();
   b->clearForces();

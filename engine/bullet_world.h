@@ -94,6 +94,8 @@ class BulletWorld {
   int num_static_objects() const;
   // The first static surface (ground or obstacle) along the segment from_W -> to_W.
   RayHit CastRay(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W) const;
+  // Whether the point lies inside static geometry (an obstacle's shapes; not the ground).
+  bool InsideStatic(const Eigen::Vector3d& p_W) const;
 
   // Moves a body to another partition, keeping its state exactly; not during a step.
   void MoveBody(int body, int partition);

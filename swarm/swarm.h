@@ -81,6 +81,8 @@ class Swarm {
   RayHit CastRay(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W) const {
     return world_->CastRay(from_W, to_W);
   }
+  // Whether a point is inside an obstacle (occupancy, as the physics sees it).
+  bool Occupied(const Eigen::Vector3d& p_W) const { return world_->InsideStatic(p_W); }
   // The true state and rotor speeds at the current tick.
   const BodyState& state(int i) const { return truth_[Parity()][i]; }
   const RotorSpeeds& rotor_speeds(int i) const { return omega_[Parity()][i]; }

@@ -98,9 +98,7 @@ Header ReadHeader(const std::string& path, const std::string& bytes) {
       skip_line();
       break;
     }
-    if (t[0] == '#') {
-      skip_line();
-    } else if (t == "id") {
+    if (t == "id") {
       header.id = token();
     } else if (t == "res") {
       const std::string value = token();
@@ -120,7 +118,7 @@ Header ReadHeader(const std::string& path, const std::string& bytes) {
       }
       have_size = true;
     } else {
-      // OctoMap skips unknown header lines with a warning; so do we, silently.
+      // A '#' comment, or a keyword that OctoMap skips with a warning: the rest of the line.
       skip_line();
     }
   }
@@ -141,6 +139,26 @@ class DataCheck {
             std::uint64_t declared)
       : path_(path), bytes_(bytes), pos_(offset), start_(offset), declared_(declared) {}
 
+  // .bt: the root, which has no bits of its own, and everything below it.
+  void BinaryTree() {
+    nodes_ = 1;
+    Binary(0);
+  }
+
+  // .ot of an OcTree: the root and everything below it.
+  void FullTree() { Full(0); }
+
+  void Finish() const {
+    if (nodes_ != declared_) {
+      Corrupt("the header declares " + std::to_string(declared_) + " nodes, the data hold " +
+              std::to_string(nodes_));
+    }
+    if (pos_ != bytes_.size()) {
+      Corrupt(std::to_string(bytes_.size() - pos_) + " bytes after the end of the tree");
+    }
+  }
+
+ private:
   // .bt: per node with children, 2 bytes of 2-bit child codes (10 free leaf, 01 occupied leaf,
   // 11 inner, 00 none); then the inner children, in order.
   void Binary(unsigned depth) {
@@ -177,19 +195,6 @@ class DataCheck {
     }
   }
 
-  void Finish() const {
-    if (nodes_ != declared_) {
-      Corrupt("the header declares " + std::to_string(declared_) + " nodes, the data hold " +
-              std::to_string(nodes_));
-    }
-    if (pos_ != bytes_.size()) {
-      Corrupt(std::to_string(bytes_.size() - pos_) + " bytes after the end of the tree");
-    }
-  }
-
-  std::uint64_t& nodes() { return nodes_; }
-
- private:
   void Need(std::size_t n) const {
     if (bytes_.size() - pos_ < n) {
       Fail(path_, "truncated: the file ends inside the tree data (" +
@@ -245,11 +250,9 @@ OccupancyMap OccupancyMap::Load(const std::string& path) {
   DataCheck check(path, bytes, header.data_offset, header.size);
   if (header.size > 0) {
     if (header.binary) {
-      // The binary data have no root payload: the root is counted here, its children by the walk.
-      check.nodes() = 1;
-      check.Binary(0);
+      check.BinaryTree();
     } else {
-      check.Full(0);
+      check.FullTree();
     }
   }
   check.Finish();

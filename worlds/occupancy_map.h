@@ -42,10 +42,12 @@ using MapBox = std::pair<Eigen::Vector3d, Eigen::Vector3d>;
 
 class OccupancyMap {
  public:
-  // Reads a .bt (binary: occupied or free per node) or .ot (full: log-odds per node) file; the
-  // format is taken from the file's first line. The data are checked before OctoMap reads them,
-  // because OctoMap's readers do not detect truncation or corruption. A .ot must hold an OcTree
-  // (not a ColorOcTree or other type). Throws MapError naming the file.
+  // Reads a .bt (binary: occupied or free per leaf) or .ot (full: log-odds per node) file; the
+  // format is taken from the file's first line, not its name. The header and the tree data are
+  // checked first, because OctoMap's readers detect neither truncation nor corruption (they read
+  // past the end, or recurse below the tree's 16 levels); then OctoMap reads the data. A .ot must
+  // hold an OcTree (not a ColorOcTree or another type); a .bt holds occupancy only, so any type's
+  // .bt is read. Throws MapError naming the file: missing, truncated, corrupt or of another type.
   static OccupancyMap Load(const std::string& path);
 
   // Every cell of `resolution_m` whose centre lies inside (or on the surface of) a box is
@@ -55,7 +57,8 @@ class OccupancyMap {
   static OccupancyMap FromBoxes(double resolution_m, const std::vector<MapBox>& boxes_min_max);
   static constexpr std::size_t kMaxBuildCells = 20'000'000;
 
-  // Writes .bt or .ot by the path's extension. Throws MapError naming the file.
+  // Writes .bt or .ot by the path's extension, in OctoMap's formats (OctoMap's own tools read
+  // them). Throws MapError naming the file.
   void Save(const std::string& path) const;
 
   // Every occupied leaf with its own size, in the octree's iteration order.

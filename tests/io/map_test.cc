@@ -139,8 +139,8 @@ std::string Quote(const std::string& s) {
 // Runs the built `cfswarm ARGS` with stdout and stderr in files of `dir`.
 ToolResult Binary(const fs::path& dir, const std::string& args) {
   const fs::path out = dir / "binary.stdout", err = dir / "binary.stderr";
-  const std::string command = Quote(CFSWARM_BINARY) + " " + args + " >" + Quote(out.string()) +
-                              " 2>" + Quote(err.string());
+  const std::string command =
+      Quote(CFSWARM_BINARY) + " " + args + " >" + Quote(out.string()) + " 2>" + Quote(err.string());
   const int rc = std::system(command.c_str());
   REQUIRE(rc != -1);
   REQUIRE(WIFEXITED(rc));
@@ -197,8 +197,8 @@ TEST_CASE("pruned map leaves report their larger size") {
 
   // A 7 x 7 x 7 block of cells 0..6: per axis an aligned run of 4 (cells 0..3), of 2 (4, 5) and a
   // single cell (6), so leaves of 0.4, 0.2 and 0.1 m; each is resolution * 2^k on its own grid.
-  const OccupancyMap mixed = OccupancyMap::FromBoxes(
-      0.1, {{Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(0.7)}});
+  const OccupancyMap mixed =
+      OccupancyMap::FromBoxes(0.1, {{Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(0.7)}});
   std::set<int> sizes;
   for (const OccupiedVoxel& v : mixed.OccupiedLeaves()) {
     const double cells = v.size_m / 0.1;
@@ -319,7 +319,8 @@ TEST_CASE("bad map files throw a MapError naming the file") {
     CHECK(message.find("truncated") != std::string::npos);
   }
   SUBCASE("truncated: every length of a .bt and a .ot") {
-    for (const auto& [name, bytes] : {std::pair{"cut.bt", bt_bytes}, std::pair{"cut.ot", ot_bytes}}) {
+    for (const auto& [name, bytes] :
+         {std::pair{"cut.bt", bt_bytes}, std::pair{"cut.ot", ot_bytes}}) {
       const std::string path = (dir / name).string();
       for (std::size_t n = 0; n < bytes.size(); n += 1 + n / 16) {
         CAPTURE(n);
@@ -407,14 +408,15 @@ TEST_CASE("bad map files throw a MapError naming the file") {
 
 TEST_CASE("a map from bad boxes is rejected: resolution, inverted box, too many cells") {
   CHECK_THROWS_AS(OccupancyMap::FromBoxes(0.0, {}), std::invalid_argument);
-  CHECK_THROWS_AS(OccupancyMap::FromBoxes(0.1, {{Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 1)}}),
-                  std::invalid_argument);
+  CHECK_THROWS_AS(
+      OccupancyMap::FromBoxes(0.1, {{Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 1)}}),
+      std::invalid_argument);
   CHECK_THROWS_AS(
       OccupancyMap::FromBoxes(0.01, {{Eigen::Vector3d::Zero(), Eigen::Vector3d(1000, 1, 1)}}),
       std::invalid_argument);
-  CHECK_THROWS_AS(OccupancyMap::FromBoxes(
-                      0.001, {{Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(10.0)}}),
-                  std::invalid_argument);
+  CHECK_THROWS_AS(
+      OccupancyMap::FromBoxes(0.001, {{Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(10.0)}}),
+      std::invalid_argument);
 }
 
 TEST_CASE("a room map has its walls outside the floor and a hole where the window is") {
@@ -426,9 +428,9 @@ TEST_CASE("a room map has its walls outside the floor and a hole where the windo
   // Inside free; each wall 0.1 m thick just outside the 4 m floor, 2 m high.
   CHECK_FALSE(map.IsOccupied(Eigen::Vector3d(0, 0, 1)));
   CHECK_FALSE(map.IsOccupied(Eigen::Vector3d(1.99, 1.99, 1)));
-  for (const Eigen::Vector3d& p : {Eigen::Vector3d(2.05, 1.5, 1), Eigen::Vector3d(-2.05, 0, 1),
-                                   Eigen::Vector3d(0, 2.05, 1), Eigen::Vector3d(0.3, -2.05, 1.99),
-                                   Eigen::Vector3d(2.05, 2.05, 0.01)}) {
+  for (const Eigen::Vector3d& p :
+       {Eigen::Vector3d(2.05, 1.5, 1), Eigen::Vector3d(-2.05, 0, 1), Eigen::Vector3d(0, 2.05, 1),
+        Eigen::Vector3d(0.3, -2.05, 1.99), Eigen::Vector3d(2.05, 2.05, 0.01)}) {
     CAPTURE(p.transpose());
     CHECK(map.IsOccupied(p));
   }
@@ -539,23 +541,28 @@ TEST_CASE("map build: bad values and missing keys exit 2 naming the key") {
     const char* key;
   };
   const Case cases[] = {
-      {"negative", "resolution: 0.05\nforest: {count: 3, radius: -0.1, height: 1, seed: 1,\n"
-                   "  area: {min: [0, 0], max: [1, 1]}}\n",
+      {"negative",
+       "resolution: 0.05\nforest: {count: 3, radius: -0.1, height: 1, seed: 1,\n"
+       "  area: {min: [0, 0], max: [1, 1]}}\n",
        ":2:", "forest.radius"},
-      {"fraction", "resolution: 0.05\nforest: {count: 2.5, radius: 0.1, height: 1, seed: 1,\n"
-                   "  area: {min: [0, 0], max: [1, 1]}}\n",
+      {"fraction",
+       "resolution: 0.05\nforest: {count: 2.5, radius: 0.1, height: 1, seed: 1,\n"
+       "  area: {min: [0, 0], max: [1, 1]}}\n",
        ":2:", "forest.count"},
       {"missing", "resolution: 0.05\nroom: {size: [4, 4]}\n", ":2:", "room.wall_height"},
-      {"wall", "resolution: 0.05\nroom:\n  size: [4, 4]\n  wall_height: 2\n"
-               "  window: {wall: up, bottom: 1, width: 1, height: 1}\n",
+      {"wall",
+       "resolution: 0.05\nroom:\n  size: [4, 4]\n  wall_height: 2\n"
+       "  window: {wall: up, bottom: 1, width: 1, height: 1}\n",
        ":5:", "room.window.wall"},
-      {"seed", "resolution: 0.05\nrandom_boxes:\n  count: 2\n  size_min: [0.1, 0.1, 0.1]\n"
-               "  size_max: [0.2, 0.2, 0.2]\n  area: {min: [0, 0, 0], max: [1, 1, 1]}\n"
-               "  seed: -3\n",
+      {"seed",
+       "resolution: 0.05\nrandom_boxes:\n  count: 2\n  size_min: [0.1, 0.1, 0.1]\n"
+       "  size_max: [0.2, 0.2, 0.2]\n  area: {min: [0, 0, 0], max: [1, 1, 1]}\n"
+       "  seed: -3\n",
        ":7:", "random_boxes.seed"},
       {"no_resolution", "room: {size: [4, 4], wall_height: 2}\n", ":1:", "resolution"},
-      {"crowded", "resolution: 0.05\nforest: {count: 100, radius: 0.1, height: 1, seed: 1,\n"
-                  "  min_spacing: 1, area: {min: [0, 0], max: [2, 2]}}\n",
+      {"crowded",
+       "resolution: 0.05\nforest: {count: 100, radius: 0.1, height: 1, seed: 1,\n"
+       "  min_spacing: 1, area: {min: [0, 0], max: [2, 2]}}\n",
        "", "forest: could not place"},
   };
   for (const Case& c : cases) {

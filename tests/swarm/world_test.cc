@@ -93,10 +93,39 @@ TEST_CASE("rays against a voxel map stop where the OctoMap says the columns end"
       ++probes;
       const bool agree = top < 0 ? !hit.hit : (hit.hit && std::abs(hit.p_W.z() - top) < 2e-3);
       if (!agree) ++mismatches;
+      // And the physics' own occupancy agrees with OctoMap's at every voxel centre of the column.
+      for (double z = 0.025; z < 1.0; z += res) {
+        if (world.InsideStatic({x, y, z}) != map.IsOccupied({x, y, z})) ++mismatches;
+      }
     }
   }
   MESSAGE(probes << " probe columns");
   CHECK(mismatches == 0);
+}
+
+TEST_CASE("wall_stop.yaml: the voxel wall stops cf1 at its face; cf2 leaves through the window") {
+  Scenario scenario = test::Load("wall_stop.yaml");
+  Swarm swarm(scenario.swarm, 1);
+  bool wall_contact = false;
+  while (swarm.clock().seconds() < scenario.duration_s) {
+    swarm.Step();
+    for (const ContactEvent& e : swarm.new_contacts()) {
+      if (swarm.BodyName(e.vehicle_a) == "room" && swarm.BodyName(e.vehicle_b) == "cf1") {
+        wall_contact = true;
+      }
+      if (e.vehicle_a < ContactPair::kGround) CHECK(swarm.BodyName(e.vehicle_b) != "cf2");
+    }
+  }
+  CHECK(wall_contact);
+  // The room's +x wall has its inner face at x = 2.0 (OctoMap voxels): cf1's front face, 2.25 cm
+  // ahead of its centre, rests within 1 cm of it.
+  const double front = swarm.state(swarm.IndexOf("cf1")).p_W.x() + 0.0225;
+  MESSAGE("cf1's front face at x = " << front << " m");
+  CHECK(std::abs(front - 2.0) < 0.01);
+  CHECK(swarm.state(swarm.IndexOf("cf2")).p_W.x() > 2.5);
+  CHECK(swarm.Occupied({2.025, 0.01, 0.41}));   // in the wall (off voxel faces)
+  CHECK(!swarm.Occupied({2.025, 0.01, 1.21}));  // in the window
+  CHECK(!swarm.Occupied({1.0, 0.01, 0.41}));    // inside the room
 }
 
 TEST_CASE("wind: a drone with motors off accelerates by the wind force; a hovering one is held") {
