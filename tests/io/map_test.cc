@@ -32,7 +32,7 @@ namespace fs = std::filesystem;
 using Cell = std::array<long, 3>;
 
 fs::path TestDir(const std::string& test) {
-  const fs::path dir =
+  fs::path dir =
       fs::temp_directory_path() / ("cfswarm_map_" + test + "_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   return dir;
