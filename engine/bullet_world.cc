@@ -122,6 +122,9 @@ BulletWorld::BulletWorld(const WorldConfig& config, double dt_s, int partitions)
     partition->world.setGravity(ToBt(config.gravity_W));
     // A swarm run must not depend on the order the solver happens to visit constraints in.
     partition->world.getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
+    // Only active objects get their bounding boxes updated: vehicles never sleep, static
+    // obstacles always do.
+    partition->world.setForceUpdateAllAabbs(false);
     if (config.ground) {
       btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, impl_->ground_shape.get());
       info.m_startWorldTransform.setOrigin(btVector3(0, 0, -0.5));
@@ -255,6 +258,9 @@ void BulletWorld::AddStatic(const std::vector<StaticShape>& shapes, int obstacle
       object->setCollisionFlags(object->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
       object->setFriction(0.6);
       object->setUserIndex(ContactPair::ObstacleCode(obstacle));
+      // Static geometry never moves: asleep, so that Bullet does not recompute its bounding
+      // boxes every step (with setForceUpdateAllAabbs(false) below).
+      object->setActivationState(ISLAND_SLEEPING);
       partition->world.addCollisionObject(
           object.get(), btBroadphaseProxy::StaticFilter,
           btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
