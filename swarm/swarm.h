@@ -75,6 +75,12 @@ class Swarm {
   int partition_of(int i) const { return world_->partition_of(i); }
   const Vehicle& vehicle(int i) const { return *vehicles_[i]; }
   int IndexOf(const std::string& id) const;  // -1 when unknown
+  // Between ticks only (never during Step): an external set-point for vehicle i (see
+  // Vehicle::SetExternalSetpoint). False if its controller does not take that kind.
+  bool SetExternalSetpoint(int i, const Setpoint& setpoint) {
+    return vehicles_[i]->SetExternalSetpoint(setpoint);
+  }
+
   // A contact party's name: a vehicle id, "ground", or an obstacle's name.
   std::string BodyName(int body) const;
   // The first static surface along a segment (a read-only view for sensors and planners).

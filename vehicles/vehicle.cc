@@ -134,7 +134,20 @@ void Vehicle::Estimate(Tick tick) {
   estimate_.rpy = EulerZyx(estimate_.q_WB);
 }
 
-void Vehicle::UpdateSetpoint(Tick tick) { setpoint_ = schedule_.Update(tick, dt_s_, estimate_); }
+void Vehicle::UpdateSetpoint(Tick tick) {
+  // An external set-point, once one has arrived, replaces the script and is held until the next.
+  if (external_) {
+    setpoint_ = *external_;
+    return;
+  }
+  setpoint_ = schedule_.Update(tick, dt_s_, estimate_);
+}
+
+bool Vehicle::SetExternalSetpoint(const Setpoint& setpoint) {
+  if (!controller_->Accepts(setpoint.kind)) return false;
+  external_ = setpoint;
+  return true;
+}
 
 void Vehicle::Control(Tick tick) {
   command_ = controller_->Update(setpoint_, estimate_, tick);

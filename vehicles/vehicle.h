@@ -79,8 +79,14 @@ class Vehicle {
   // start of the tick. None of them reads another vehicle.
   void Sense(const BodyState& truth, Tick tick);  // IMU and odometry
   void Estimate(Tick tick);                       // complementary filter or ideal odometry
-  void UpdateSetpoint(Tick tick);                 // scripted actions
-  void Control(Tick tick);                        // rotor speed commands
+  void UpdateSetpoint(Tick tick);                 // scripted actions, or the external set-point
+
+  // A set-point from outside (a planner over DDS), applied between ticks, never during one. From
+  // then on it replaces the scripted actions and is held until the next (paper Sec. 2.2). False
+  // (and ignored) if the controller does not take that kind.
+  bool SetExternalSetpoint(const Setpoint& setpoint);
+  bool has_external_setpoint() const { return external_.has_value(); }
+  void Control(Tick tick);  // rotor speed commands
   // The rotor lag: this tick's speeds (read-only: the physics step uses them at the same time)
   // and the command give the next tick's.
   void SpinRotors(const RotorSpeeds& omega, RotorSpeeds* omega_next) const;
@@ -136,6 +142,7 @@ class Vehicle {
   BodyState odometry_sample_;
   StateEstimate estimate_;
   Setpoint setpoint_;
+  std::optional<Setpoint> external_;
   RotorSpeeds command_{};
   VehicleStatus status_ = VehicleStatus::kOk;
   bool motors_off_ = false;

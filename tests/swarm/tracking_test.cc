@@ -159,3 +159,31 @@ TEST_CASE("velocity and attitude set-points from a scenario move pid and melling
 
 }  // namespace
 }  // namespace cfswarm
+
+namespace cfswarm {
+namespace {
+
+TEST_CASE(
+    "an external set-point replaces the script and is held; a kind the controller lacks is "
+    "refused") {
+  Scenario scenario = test::Load("figure8_pid.yaml");
+  Swarm swarm(scenario.swarm, 1);
+  while (swarm.clock().seconds() < 4.0) swarm.Step();  // taken off by the script
+  Setpoint target;
+  target.kind = SetpointKind::kPosition;
+  target.p_W = {0.5, -0.5, 1.5};
+  REQUIRE(swarm.SetExternalSetpoint(0, target));
+  // The script's figure-eight (from t = 5 s) is not flown: the vehicle holds the external target.
+  while (swarm.clock().seconds() < 12.0) swarm.Step();
+  CHECK((swarm.state(0).p_W - target.p_W).norm() < 0.02);
+  CHECK(swarm.vehicle(0).setpoint().kind == SetpointKind::kPosition);
+  // The crazys controller takes positions only.
+  Swarm crazys(test::Load("hover.yaml").swarm, 1);
+  Setpoint velocity;
+  velocity.kind = SetpointKind::kVelocity;
+  CHECK_FALSE(crazys.SetExternalSetpoint(0, velocity));
+  CHECK(crazys.SetExternalSetpoint(0, target));
+}
+
+}  // namespace
+}  // namespace cfswarm
