@@ -8,24 +8,16 @@
 #include "engine/rotation.h"
 #include "io/param_files.h"
 
+#include "tests/vehicles/controller_test_util.h"
+
 namespace cfswarm {
 namespace {
 
+using test::Estimate;
+using test::Position;
+
 // omega = 0.2685 PWM + 426.24 rad/s clamped to [0, 2618] (reference section 4).
 double ReferenceSpeed(double pwm) { return std::clamp(0.2685 * pwm + 426.24, 0.0, 2618.0); }
-
-StateEstimate Estimate(const Eigen::Vector3d& p_W, double roll = 0, double pitch = 0,
-                       double yaw = 0) {
-  StateEstimate e;
-  e.p_W = p_W;
-  e.q_WB = FromEulerZyx(roll, pitch, yaw);
-  e.rpy = {roll, pitch, yaw};
-  return e;
-}
-
-Setpoint Position(const Eigen::Vector3d& p_W, double yaw = 0) {
-  return {SetpointKind::kPosition, p_W, yaw};
-}
 
 TEST_CASE("CrazyS controller: idle set-point, before and after flight, gives zero speeds") {
   CrazySController c(LoadCrazySGains("crazys"), 1000);

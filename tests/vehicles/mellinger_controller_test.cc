@@ -17,31 +17,19 @@
 #include "vehicles/allocation.h"
 #include "vehicles/rotor_model.h"
 
+#include "tests/vehicles/controller_test_util.h"
+
 namespace cfswarm {
 namespace {
+
+using test::Estimate;
+using test::Position;
 
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kG = 9.81;
 constexpr int kRateHz = 1000;
 
 MellingerGains LoadGains() { return LoadMellingerGains("mellinger"); }
-
-StateEstimate Estimate(const Eigen::Vector3d& p_W, double roll = 0, double pitch = 0,
-                       double yaw = 0) {
-  StateEstimate e;
-  e.p_W = p_W;
-  e.q_WB = FromEulerZyx(roll, pitch, yaw);
-  e.rpy = {roll, pitch, yaw};
-  return e;
-}
-
-Setpoint Position(const Eigen::Vector3d& p_W, double yaw = 0) {
-  Setpoint s;
-  s.kind = SetpointKind::kPosition;
-  s.p_W = p_W;
-  s.yaw_rad = yaw;
-  return s;
-}
 
 // The wrench (thrust, tau_x, tau_y, tau_z) that rotor speeds produce, from the rotor model.
 Eigen::Vector4d WrenchOf(const Crazyflie2Params& params, const RotorSpeeds& w) {

@@ -16,8 +16,13 @@
 #include "io/param_files.h"
 #include "vehicles/rotor_model.h"
 
+#include "tests/vehicles/controller_test_util.h"
+
 namespace cfswarm {
 namespace {
+
+using test::Estimate;
+using test::Position;
 
 constexpr int kRateHz = 1000;
 constexpr double kDt = 1.0 / kRateHz;
@@ -27,23 +32,6 @@ constexpr double kG = 9.81;
 constexpr double kMass = 0.027;
 constexpr double kThrustConstant = 1.71465181e-8;
 const Eigen::Vector3d kInertia(1.657171e-5, 1.657171e-5, 2.9261652e-5);
-
-StateEstimate Estimate(const Eigen::Vector3d& p_W, double roll = 0, double pitch = 0,
-                       double yaw = 0) {
-  StateEstimate e;
-  e.p_W = p_W;
-  e.q_WB = FromEulerZyx(roll, pitch, yaw);
-  e.rpy = {roll, pitch, yaw};
-  return e;
-}
-
-Setpoint Position(const Eigen::Vector3d& p_W, double yaw = 0) {
-  Setpoint sp;
-  sp.kind = SetpointKind::kPosition;
-  sp.p_W = p_W;
-  sp.yaw_rad = yaw;
-  return sp;
-}
 
 struct Fixture {
   PidGains gains = LoadPidGains("pid");
