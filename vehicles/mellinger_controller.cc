@@ -192,8 +192,8 @@ RotorSpeeds MellingerController::Update(const Setpoint& setpoint, const StateEst
 
 std::span<const char* const> MellingerController::TelemetryNames() const {
   static constexpr const char* kNames[] = {
-      "thrust_cmd", "tau_x_cmd", "tau_y_cmd", "tau_z_cmd", "roll_des", "pitch_des", "yaw_des",
-      "e_R_x",      "e_R_y",     "e_R_z",     "i_err_x",   "i_err_y",  "i_err_z",   "saturated"};
+      "thrust_N", "tau_x_cmd", "tau_y_cmd", "tau_z_cmd", "roll_des", "pitch_des", "yaw_des",
+      "e_R_x",    "e_R_y",     "e_R_z",     "i_err_x",   "i_err_y",  "i_err_z",   "saturated"};
   return kNames;
 }
 

@@ -225,10 +225,10 @@ RotorSpeeds PidController::Update(const Setpoint& setpoint, const StateEstimate&
 }
 
 std::span<const char* const> PidController::TelemetryNames() const {
-  static constexpr const char* kNames[] = {"thrust_cmd", "tau_x_cmd", "tau_y_cmd", "tau_z_cmd",
-                                           "roll_ref",   "pitch_ref", "yaw_ref",   "p_ref",
-                                           "q_ref",      "r_ref",     "vx_ref",    "vy_ref",
-                                           "vz_ref",     "ax_cmd",    "ay_cmd",    "az_cmd"};
+  static constexpr const char* kNames[] = {"thrust_N", "tau_x_cmd", "tau_y_cmd",   "tau_z_cmd",
+                                           "roll_ref", "pitch_ref", "yaw_att_ref", "p_ref",
+                                           "q_ref",    "r_ref",     "vx_ref",      "vy_ref",
+                                           "vz_ref",   "ax_cmd",    "ay_cmd",      "az_cmd"};
   return kNames;
 }
 

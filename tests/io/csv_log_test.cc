@@ -4,9 +4,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -192,6 +194,40 @@ TEST_CASE(
   REQUIRE(Run("run " + Quote(scenario) +
               " --duration 0.1 --threads 1 --log-vehicles cf2,cf2 --log " + Quote(log_c)) == 0);
   CHECK(FirstTickIds(log_c) == "cf2");
+}
+
+}  // namespace
+}  // namespace cfswarm
+
+namespace cfswarm {
+namespace {
+
+TEST_CASE("CsvLog: the log's columns are unique, whatever controllers are mixed") {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("cfswarm_columns_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string scenario = (dir / "mixed.yaml").string();
+  std::ofstream(scenario) << "vehicles:\n"
+                             "  - {id: a, controller: crazys, estimator: complementary}\n"
+                             "  - {id: b, controller: pid, spawn: [1, 0, 0.015]}\n"
+                             "  - {id: c, controller: mellinger, spawn: [2, 0, 0.015]}\n"
+                             "  - {id: d, controller: motor_speeds, spawn: [3, 0, 0.015]}\n";
+  const std::string log = (dir / "mixed.csv").string();
+  const std::string command =
+      std::string(CFSWARM_BINARY) + " run " + scenario + " --duration 0.1 --quiet --log " + log;
+  REQUIRE(std::system(command.c_str()) == 0);
+  std::ifstream in(log);
+  std::string header;
+  std::getline(in, header);
+  std::vector<std::string> columns;
+  std::stringstream stream(header);
+  for (std::string column; std::getline(stream, column, ',');) columns.push_back(column);
+  std::vector<std::string> sorted = columns;
+  std::sort(sorted.begin(), sorted.end());
+  CHECK(std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end());
+  CHECK(std::find(columns.begin(), columns.end(), "thrust_cmd") != columns.end());  // crazys, PWM
+  CHECK(std::find(columns.begin(), columns.end(), "thrust_N") != columns.end());  // pid, mellinger
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -133,7 +133,7 @@ TEST_CASE("Mellinger controller: accepts every set-point kind and names at most 
     CHECK(c.Accepts(kind));
   }
   CHECK(c.TelemetryNames().size() <= 16);
-  CHECK(std::string(c.TelemetryNames()[0]) == "thrust_cmd");
+  CHECK(std::string(c.TelemetryNames()[0]) == "thrust_N");
   CHECK(std::string(c.TelemetryNames()[3]) == "tau_z_cmd");
 }
 

@@ -308,13 +308,13 @@ TEST_CASE("PID controller: telemetry names and values") {
     return 0.0;
   };
   const PidController::State& s = c.state();
-  CHECK(at("thrust_cmd") == s.thrust_N);
+  CHECK(at("thrust_N") == s.thrust_N);
   CHECK(at("tau_x_cmd") == s.tau_B.x());
   CHECK(at("tau_y_cmd") == s.tau_B.y());
   CHECK(at("tau_z_cmd") == s.tau_B.z());
   CHECK(at("roll_ref") == s.rpy_ref.x());
   CHECK(at("pitch_ref") == s.rpy_ref.y());
-  CHECK(at("yaw_ref") == s.rpy_ref.z());
+  CHECK(at("yaw_att_ref") == s.rpy_ref.z());
 }
 
 // ---------------------------------------------------------------------------------------------
