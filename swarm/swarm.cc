@@ -90,7 +90,10 @@ Swarm::Swarm(SwarmConfig config, int num_threads) : config_(std::move(config)), 
   }
   world_->AddBodies(bodies, partition_);
   for (std::size_t k = 0; k < config_.world.obstacles.size(); ++k) {
-    world_->AddStatic(config_.world.obstacles[k].shapes, static_cast<int>(k));
+    // Bullet holds the geometry from here on; only the obstacle's name and counts are kept.
+    std::vector<StaticShape>& shapes = config_.world.obstacles[k].shapes;
+    world_->AddStatic(shapes, static_cast<int>(k));
+    std::vector<StaticShape>().swap(shapes);
   }
   for (std::size_t i = 0; i < n; ++i) truth_[0][i] = world_->State(static_cast<int>(i));
   all_indices_.resize(n);

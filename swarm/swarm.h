@@ -101,6 +101,7 @@ class Swarm {
   // Stage timing (off by default: reading the clock costs a visible share of a small swarm's tick).
   void EnableStageTiming(bool on) { timing_ = on; }
   const StageTimes& times() const { return times_; }
+  // The configuration; obstacles keep their names, but their shapes live in Bullet only.
   const SwarmConfig& config() const { return config_; }
 
  private:
