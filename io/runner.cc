@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -12,12 +14,17 @@
 #include "io/csv_log.h"
 #include "io/input_error.h"
 #include "io/param_files.h"
+#include "io/run_hook.h"
 #include "io/scenario.h"
 
 namespace cfswarm {
 namespace {
 
 using SteadyClock = std::chrono::steady_clock;
+
+// Ctrl-C (or SIGTERM) ends a run cleanly at the next tick boundary: the log is complete.
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void OnInterrupt(int) { g_interrupted = 1; }
 
 std::string ShellQuote(const std::string& s) {
   std::string out = "'";
@@ -135,13 +142,24 @@ int RunScenario(const RunOptions& options) {
                    options.scenario.c_str(), swarm.size(), duration_s, clock.rate_hz, threads,
                    options.realtime ? ", real time" : "");
     }
+    std::vector<std::unique_ptr<RunHook>> hooks;
+    for (const auto& make : options.hooks) hooks.push_back(make(swarm, scenario));
+    g_interrupted = 0;
+    std::signal(SIGINT, OnInterrupt);
+    std::signal(SIGTERM, OnInterrupt);
+    for (auto& hook : hooks) hook->Begin(swarm, duration_s);
     const auto start = SteadyClock::now();
     auto last_report = start;
     Tick report_tick = 0;
     int status = 0;
     for (;;) {
+      for (auto& hook : hooks) hook->BetweenTicks(swarm);
       if (log && clock.tick % log_divisor == 0) log->Write(swarm);
       if (clock.tick >= end_tick) break;
+      if (g_interrupted) {
+        std::fprintf(stderr, "cfswarm: interrupted at t = %.3f s\n", clock.seconds());
+        break;
+      }
       swarm.Step();
       if (contacts) contacts->Write(swarm);
       if (!swarm.healthy()) {
@@ -167,6 +185,10 @@ int RunScenario(const RunOptions& options) {
       }
     }
     const double wall_s = std::chrono::duration<double>(SteadyClock::now() - start).count();
+    for (auto& hook : hooks) hook->End(swarm);
+    hooks.clear();
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
     log.reset();
     contacts.reset();
     if (!options.quiet) PrintSummary(swarm, wall_s);

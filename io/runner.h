@@ -2,11 +2,17 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace cfswarm {
+
+class RunHook;
+class Swarm;
+struct Scenario;
 
 struct RunOptions {
   std::string scenario;
@@ -20,6 +26,10 @@ struct RunOptions {
   std::string plot_path;                  // PNG
   bool realtime = false;
   bool quiet = false;
+  // Hooks called between ticks (io/run_hook.h), each made once the swarm exists; a factory may
+  // throw InputError (bad options). They run in this order at every tick boundary.
+  using HookFactory = std::function<std::unique_ptr<RunHook>(Swarm&, const Scenario&)>;
+  std::vector<HookFactory> hooks;
 };
 
 // Returns the process exit status: 0 success, 1 the simulation failed (non-finite state),
