@@ -66,8 +66,22 @@ cfswarm_library(cfswarm_io io/yaml_params.cc io/param_files.cc io/scenario.cc io
 target_link_libraries(cfswarm_io PUBLIC cfswarm_swarm yaml-cpp)
 target_compile_definitions(cfswarm_io PRIVATE CFSWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# DDS (io/dds/): the ROS 2 message types compiled by idlc, wrapped once in a static library (the
+# generated C would otherwise be recompiled in every target that links idlc's interface library).
+find_package(CycloneDDS REQUIRED)
+file(GLOB CFSWARM_IDL CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/io/dds/idl/*.idl)
+idlc_generate(TARGET cfswarm_dds_idl FILES ${CFSWARM_IDL} INCLUDES ${PROJECT_SOURCE_DIR}/io/dds/idl
+              WARNINGS no-implicit-extensibility)
+add_library(cfswarm_dds_types STATIC)
+target_link_libraries(cfswarm_dds_types PRIVATE cfswarm_dds_idl)
+target_link_libraries(cfswarm_dds_types PUBLIC CycloneDDS::ddsc)
+target_include_directories(cfswarm_dds_types SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+cfswarm_library(cfswarm_dds io/dds/participant.cc io/dds/command.cc io/dds/bridge.cc
+  io/dds/client.cc io/dds/planner.cc io/dds/dds_bench.cc)
+target_link_libraries(cfswarm_dds PUBLIC cfswarm_io cfswarm_dds_types)
+
 add_executable(cfswarm io/cfswarm_main.cc)
-target_link_libraries(cfswarm PRIVATE cfswarm_io)
+target_link_libraries(cfswarm PRIVATE cfswarm_io cfswarm_dds)
 target_compile_options(cfswarm PRIVATE ${CFSWARM_WARNINGS})
 
 enable_testing()

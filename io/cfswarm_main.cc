@@ -2,11 +2,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "io/bench.h"
+#include "io/dds/programs.h"
 #include "io/map_tool.h"
 #include "io/runner.h"
 
@@ -16,8 +18,11 @@ constexpr const char* kHelp =
     R"(cfswarm - a software-in-the-loop simulator for swarms of Crazyflie 2.0
 
 Usage:
-  cfswarm run SCENARIO.yaml [options]   run a scenario headless
+  cfswarm run SCENARIO.yaml [options]   run a scenario headless (--dds: serve it over DDS)
+  cfswarm planner [options]             an external planner over DDS (cfswarm planner --help)
+  cfswarm motor-controller [options]    an external rotor-speed controller over DDS, lockstep
   cfswarm bench [options]               measure speed for a range of swarm sizes and threads
+  cfswarm bench --dds [options]         measure the cost and latency of DDS
   cfswarm map build DESC.yaml -o OUT.bt  build an OctoMap obstacle map from a description
   cfswarm map stats FILE.bt|FILE.ot     print a map's statistics (cfswarm map --help)
   cfswarm --help | --version
@@ -37,6 +42,23 @@ run options:
   --realtime            pace the simulation to the wall clock (default: as fast as possible)
   --quiet               print only errors
 
+run options for DDS (README "DDS interface"; the scenario's dds: section sets their defaults):
+  --dds                 serve the run over Cyclone DDS: rt/swarm/state, rt/clock, rt/swarm/cmd and
+                        ROS 2 topics per drone (rt/<id>/pose, odom, imu, status, cmd_position,
+                        cmd_full_state, cmd_velocity_world, cmd_motor_speeds, takeoff, land,
+                        go_to, stop); drones without scripted set-points wait for commands
+  --domain N            DDS domain id (default: the scenario's dds.domain, else $ROS_DOMAIN_ID,
+                        else 0)
+  --dds-rate HZ         rt/swarm/state and rt/clock rate, and the lockstep period (default 100)
+  --dds-drones SET      drones with per-drone topics: auto (all up to 50), all, none, or A,B,...
+  --lockstep            advance one period only when every externally controlled drone has sent
+                        its command stamped with the period's time (co-simulation)
+  --lockstep-drones A,B the drones lockstep waits for (default: those without scripted set-points)
+  --lockstep-timeout S  wall seconds to wait for a period's commands before going on without the
+                        late drones (default 10)
+  --command-timeout S   simulated seconds without a command after which a drone lands or holds
+  --on-timeout hold|land  (default hold)
+
 bench options:
   --vehicles LIST       swarm sizes (default 1,10,100,1000,10000)
   --threads LIST        thread counts (default 1,2)
@@ -45,6 +67,9 @@ bench options:
   --voxels LIST         occupied 5 cm voxels of static clutter under the swarm (default 0), e.g.
                         0,10000,100000: the cost of obstacle maps
   --json FILE           also write the results as JSON
+  --dds                 instead: one swarm (--vehicles N, default 1000; --threads N, default 2;
+                        --seconds S, default 5; --rate HZ, default 100) without and with DDS, and
+                        the command-to-state latency seen by a client process on loopback
 
 Exit status: 0 success, 1 the simulation failed (a vehicle's state went non-finite), 2 bad input.
 Scenario format, log columns, model and architecture: README.md.
@@ -108,6 +133,8 @@ class Args {
 
 int Run(int argc, char** argv) {
   cfswarm::RunOptions options;
+  cfswarm::dds::DdsOverrides dds;
+  bool serve_dds = false;
   Args args(argc, argv, 2);
   std::string flag;
   while (args.Next(&flag)) {
@@ -134,6 +161,27 @@ int Run(int argc, char** argv) {
       options.realtime = true;
     } else if (flag == "--quiet") {
       options.quiet = true;
+    } else if (flag == "--dds") {
+      serve_dds = true;
+    } else if (flag == "--domain") {
+      dds.domain = static_cast<int>(ParseInt(flag, args.Value(flag), 0));
+      if (*dds.domain > 232) Usage("--domain expects a domain id in [0, 232]");
+    } else if (flag == "--dds-rate") {
+      dds.rate_hz = ParseDouble(flag, args.Value(flag), 1e-3);
+    } else if (flag == "--dds-drones") {
+      dds.drones = args.Value(flag);
+    } else if (flag == "--lockstep") {
+      dds.lockstep = true;
+    } else if (flag == "--lockstep-drones") {
+      dds.lockstep_drones = Split(args.Value(flag));
+    } else if (flag == "--lockstep-timeout") {
+      dds.lockstep_timeout_s = ParseDouble(flag, args.Value(flag), 1e-3);
+    } else if (flag == "--command-timeout") {
+      dds.command_timeout_s = ParseDouble(flag, args.Value(flag), 0.0);
+    } else if (flag == "--on-timeout") {
+      const std::string v = args.Value(flag);
+      if (v != "hold" && v != "land") Usage("--on-timeout expects hold or land, got '" + v + "'");
+      dds.land_on_timeout = v == "land";
     } else if (!flag.empty() && flag[0] == '-') {
       Usage("unknown option '" + flag + "' for 'run'");
     } else if (options.scenario.empty()) {
@@ -143,10 +191,26 @@ int Run(int argc, char** argv) {
     }
   }
   if (options.scenario.empty()) Usage("'run' needs a scenario file");
+  const bool dds_options = dds.domain || dds.rate_hz || dds.drones || dds.lockstep ||
+                           dds.lockstep_drones || dds.lockstep_timeout_s ||
+                           dds.command_timeout_s || dds.land_on_timeout;
+  if (dds_options && !serve_dds) Usage("DDS options need --dds");
+  if (serve_dds) options.hooks.push_back(cfswarm::dds::MakeDdsHook(dds, options.quiet));
   return cfswarm::RunScenario(options);
 }
 
 int Bench(int argc, char** argv) {
+  for (int i = 2; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--dds") == 0) {
+      std::vector<std::string> rest;
+      for (int k = 2; k < argc; ++k) {
+        if (k != i) rest.push_back(argv[k]);
+      }
+      std::error_code ec;
+      const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+      return cfswarm::dds::RunDdsBench(rest, ec ? std::string(argv[0]) : self.string());
+    }
+  }
   cfswarm::BenchOptions options;
   Args args(argc, argv, 2);
   std::string flag;
@@ -199,5 +263,9 @@ int main(int argc, char** argv) {
   if (command == "run") return Run(argc, argv);
   if (command == "bench") return Bench(argc, argv);
   if (command == "map") return cfswarm::RunMapTool(std::vector<std::string>(argv + 2, argv + argc));
+  const std::vector<std::string> rest(argv + 2, argv + argc);
+  if (command == "planner") return cfswarm::dds::RunPlanner(rest);
+  if (command == "motor-controller") return cfswarm::dds::RunMotorController(rest);
+  if (command == "dds-bench-client") return cfswarm::dds::RunDdsBenchClient(rest);
   Usage("unknown command '" + command + "'");
 }

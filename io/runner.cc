@@ -215,6 +215,9 @@ int RunScenario(const RunOptions& options) {
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "cfswarm: %s: %s\n", options.scenario.c_str(), e.what());
     return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cfswarm: the run failed: %s\n", e.what());
+    return 1;
   }
 }
 

@@ -686,13 +686,66 @@ void ReadWorld(const Reader& r, const YAML::Node& w, const std::string& at, int 
   }
 }
 
+void ReadDds(const Reader& r, const YAML::Node& d, int physics_rate_hz, DdsSpec* dds) {
+  r.Keys(d, "dds",
+         {"domain", "rate", "drones", "pose_rate", "odom_rate", "imu_rate", "status_rate",
+          "command_timeout", "on_timeout", "max_command_age", "max_speed", "lockstep",
+          "lockstep_drones", "lockstep_timeout"});
+  auto rate = [&](const char* key, double* hz) {
+    if (!d[key]) return;
+    const std::string at = std::string("dds.") + key;
+    *hz = r.Number(d[key], at, 1e-3, physics_rate_hz);
+    const double ticks = physics_rate_hz / *hz;
+    if (std::abs(ticks - std::round(ticks)) > 1e-9) {
+      r.Fail(d[key], at,
+             FormatNumber(*hz) + " Hz does not divide the physics rate of " +
+                 std::to_string(physics_rate_hz) + " Hz");
+    }
+  };
+  if (d["domain"]) dds->domain = r.Integer(d["domain"], "dds.domain", 0, 232);
+  rate("rate", &dds->rate_hz);
+  rate("pose_rate", &dds->pose_rate_hz);
+  rate("odom_rate", &dds->odom_rate_hz);
+  rate("imu_rate", &dds->imu_rate_hz);
+  rate("status_rate", &dds->status_rate_hz);
+  if (const YAML::Node n = d["drones"]) {
+    if (n.IsSequence()) {
+      dds->drones = "list";
+      for (std::size_t i = 0; i < n.size(); ++i)
+        dds->drone_ids.push_back(r.String(n[i], Reader::Index("dds.drones", i)));
+    } else {
+      dds->drones = r.String(n, "dds.drones");
+      if (dds->drones != "auto" && dds->drones != "all" && dds->drones != "none") {
+        r.Fail(n, "dds.drones", "expected auto, all, none or a list of ids");
+      }
+    }
+  }
+  if (d["command_timeout"])
+    dds->command_timeout_s = r.Number(d["command_timeout"], "dds.command_timeout", 0.0, 1e6);
+  if (const YAML::Node n = d["on_timeout"]) {
+    const std::string v = r.String(n, "dds.on_timeout");
+    if (v != "hold" && v != "land") r.Fail(n, "dds.on_timeout", "expected hold or land");
+    dds->land_on_timeout = v == "land";
+  }
+  if (d["max_command_age"])
+    dds->max_command_age_s = r.Number(d["max_command_age"], "dds.max_command_age", 0.0, 1e6);
+  if (d["max_speed"]) dds->max_speed_mps = r.Number(d["max_speed"], "dds.max_speed", 0.0, 1e3);
+  if (d["lockstep"]) dds->lockstep = r.Bool(d["lockstep"], "dds.lockstep");
+  if (const YAML::Node n = d["lockstep_drones"]) {
+    for (std::size_t i = 0; i < r.Sequence(n, "dds.lockstep_drones").size(); ++i)
+      dds->lockstep_drones.push_back(r.String(n[i], Reader::Index("dds.lockstep_drones", i)));
+  }
+  if (d["lockstep_timeout"])
+    dds->lockstep_timeout_s = r.Number(d["lockstep_timeout"], "dds.lockstep_timeout", 1e-3, 1e6);
+}
+
 Scenario LoadScenario(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path);
   Reader r(path);
   if (!root.IsMap()) FailFile(path, "expected a scenario (a map with 'vehicles' or 'swarms')");
   r.Keys(root, "",
          {"duration", "seed", "physics_rate", "physics_partitions", "world", "crash", "log",
-          "vehicles", "swarms"});
+          "vehicles", "swarms", "dds"});
   Scenario scenario;
   scenario.file = path;
   SwarmConfig& config = scenario.swarm;
@@ -743,6 +796,8 @@ Scenario LoadScenario(const std::string& path) {
       }
     }
   }
+
+  if (const YAML::Node d = root["dds"]) ReadDds(r, d, config.physics_rate_hz, &scenario.dds);
 
   const int rate = config.physics_rate_hz;
   if (const YAML::Node list = root["vehicles"]) {

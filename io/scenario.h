@@ -62,12 +62,32 @@ struct LogOptions {
   std::vector<std::string> vehicles;  // empty: all
 };
 
+// The `dds:` section: how `cfswarm run --dds` serves the swarm (README "DDS interface"). Command-line
+// options override it.
+struct DdsSpec {
+  int domain = -1;         // -1: $ROS_DOMAIN_ID, else 0
+  double rate_hz = 100;    // rt/swarm/state and rt/clock; in lockstep, the control period
+  // Drones with per-drone (ROS-facing) topics: "auto" (all, up to 50 drones), "all", "none", or
+  // the ids in `drone_ids`.
+  std::string drones = "auto";
+  std::vector<std::string> drone_ids;
+  double pose_rate_hz = 100, odom_rate_hz = 100, imu_rate_hz = 100, status_rate_hz = 10;
+  double command_timeout_s = 0;  // simulated seconds without a command; 0: hold forever
+  bool land_on_timeout = false;  // after command_timeout_s: land (else hold)
+  double max_command_age_s = 0.5;  // older stamps are stale (free-running mode)
+  double max_speed_mps = 5;        // velocity set-points above this are out of bounds
+  bool lockstep = false;
+  std::vector<std::string> lockstep_drones;  // empty: every drone without scripted set-points
+  double lockstep_timeout_s = 10;            // wall seconds to wait for a period's commands
+};
+
 struct Scenario {
   std::string file;
   double duration_s = 10;
   SwarmConfig swarm;  // vehicles fully expanded, times in ticks
   std::vector<VehicleGroup> groups;
   LogOptions log;
+  DdsSpec dds;
 };
 
 Scenario LoadScenario(const std::string& path);

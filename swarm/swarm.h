@@ -80,6 +80,14 @@ class Swarm {
   bool SetExternalSetpoint(int i, const Setpoint& setpoint) {
     return vehicles_[i]->SetExternalSetpoint(setpoint);
   }
+  // Between ticks only: a high-level command (Vehicle::CommandAction) that starts at the current
+  // tick, and external rotor speeds (Vehicle::SetExternalMotorSpeeds).
+  bool CommandAction(int i, const ScheduledAction& action) {
+    return vehicles_[i]->CommandAction(action, clock_.tick);
+  }
+  void SetExternalMotorSpeeds(int i, const RotorSpeeds& omega) {
+    vehicles_[i]->SetExternalMotorSpeeds(omega);
+  }
 
   // A contact party's name: a vehicle id, "ground", or an obstacle's name.
   std::string BodyName(int body) const;

@@ -58,6 +58,16 @@ ReferenceSample SetpointSchedule::CurrentReference(const StateEstimate& estimate
   return r;
 }
 
+void SetpointSchedule::Command(ScheduledAction action, Tick tick, const Setpoint& current) {
+  actions_.resize(next_);
+  action.tick = tick;
+  actions_.push_back(std::move(action));
+  current_ = current;
+  move_active_ = false;
+  landing_active_ = false;
+  land_after_move_ = false;
+}
+
 Setpoint SetpointSchedule::Update(Tick tick, double dt_s, const StateEstimate& estimate) {
   while (next_ < actions_.size() && actions_[next_].tick <= tick) {
     const ScheduledAction& action = actions_[next_++];

@@ -57,6 +57,9 @@ class SetpointSchedule {
   // The reference a smooth move starts from: the current set-point, or the estimate when idle.
   ReferenceSample CurrentReference(const StateEstimate& estimate) const;
   bool empty() const { return actions_.empty(); }
+  // A command from outside (a planner over DDS): drops the scripted actions still to come and
+  // runs `action` at `tick`, starting from `current` (the set-point the vehicle flies now).
+  void Command(ScheduledAction action, Tick tick, const Setpoint& current);
   const std::vector<ScheduledAction>& actions() const { return actions_; }
 
  private:

@@ -38,6 +38,20 @@ const char* ToString(VehicleStatus status) {
   return "?";
 }
 
+const char* ToString(ControllerKind kind) {
+  switch (kind) {
+    case ControllerKind::kCrazyS:
+      return "crazys";
+    case ControllerKind::kPid:
+      return "pid";
+    case ControllerKind::kMellinger:
+      return "mellinger";
+    case ControllerKind::kMotorSpeeds:
+      return "motor_speeds";
+  }
+  return "?";
+}
+
 namespace {
 
 std::unique_ptr<Controller> MakeController(const VehicleSpec& spec, int physics_rate_hz) {
@@ -70,6 +84,7 @@ Vehicle::Vehicle(const VehicleSpec& spec, int physics_rate_hz, std::uint64_t run
       odometry_(
           spec.params.odometry, dt_s_,
           StreamSeed(run_seed, HashId(spec.id), static_cast<std::uint64_t>(Stream::kOdometry))),
+      controller_kind_(spec.controller),
       controller_(MakeController(spec, physics_rate_hz)),
       schedule_(spec.actions, LandingParams{spec.spawn_p_W.z(), 0.03}) {
   if (spec.estimator == EstimatorKind::kComplementary) {
@@ -146,11 +161,33 @@ void Vehicle::UpdateSetpoint(Tick tick) {
 bool Vehicle::SetExternalSetpoint(const Setpoint& setpoint) {
   if (!controller_->Accepts(setpoint.kind)) return false;
   external_ = setpoint;
+  external_motors_.reset();
   return true;
 }
 
+bool Vehicle::CommandAction(const ScheduledAction& action, Tick tick) {
+  if (!controller_->Accepts(action.produces())) return false;
+  // The move starts from what the vehicle flies now: the held external set-point if there is one.
+  schedule_.Command(action, tick, external_ ? *external_ : setpoint_);
+  external_.reset();
+  external_motors_.reset();
+  return true;
+}
+
+void Vehicle::SetExternalMotorSpeeds(const RotorSpeeds& omega) { external_motors_ = omega; }
+
+bool Vehicle::armed() const {
+  if (motors_off_) return false;
+  if (external_motors_) return true;
+  return setpoint_.kind != SetpointKind::kIdle;
+}
+
 void Vehicle::Control(Tick tick) {
-  command_ = controller_->Update(setpoint_, estimate_, tick);
+  if (external_motors_) {
+    command_ = *external_motors_;
+  } else {
+    command_ = controller_->Update(setpoint_, estimate_, tick);
+  }
   if (motors_off_) command_ = {0.0, 0.0, 0.0, 0.0};
 }
 

@@ -23,6 +23,7 @@
 namespace cfswarm {
 
 enum class ControllerKind : std::uint8_t { kCrazyS, kPid, kMellinger, kMotorSpeeds };
+const char* ToString(ControllerKind kind);  // crazys, pid, mellinger, motor_speeds
 enum class EstimatorKind : std::uint8_t { kNone, kComplementary };
 
 // An external force (world frame) and torque (body frame) over [start, end) ticks.
@@ -86,6 +87,19 @@ class Vehicle {
   // (and ignored) if the controller does not take that kind.
   bool SetExternalSetpoint(const Setpoint& setpoint);
   bool has_external_setpoint() const { return external_.has_value(); }
+  // Whether the scenario gave it set-points of its own (else it waits for external commands).
+  bool scripted() const { return !schedule_.empty(); }
+  // A high-level command from outside (take-off, land, go-to, stop), between ticks: the commander
+  // runs it from the set-point flown now, as if it had been scripted for `tick`. False (and
+  // ignored) if the controller does not take the set-points it produces.
+  bool CommandAction(const ScheduledAction& action, Tick tick);
+  // Rotor speed commands from outside (an external controller, like CrazyS's
+  // command/motor_speed), between ticks: they bypass the controller and are held until the next
+  // command of any kind. Speeds must be within [0, max_rotor_speed] (checked by the caller).
+  void SetExternalMotorSpeeds(const RotorSpeeds& omega);
+  bool has_external_motor_speeds() const { return external_motors_.has_value(); }
+  // Whether the motors may turn: not stopped by a crash, the bounds or a motors-off command.
+  bool armed() const;
   void Control(Tick tick);  // rotor speed commands
   // The rotor lag: this tick's speeds (read-only: the physics step uses them at the same time)
   // and the command give the next tick's.
@@ -97,6 +111,7 @@ class Vehicle {
   const StateEstimate& estimate() const { return estimate_; }
   const Setpoint& setpoint() const { return setpoint_; }
   const Controller& controller() const { return *controller_; }
+  ControllerKind controller_kind() const { return controller_kind_; }
   const RotorSpeeds& command() const { return command_; }
   bool has_estimator() const { return filter_.has_value(); }
   const Imu& imu() const { return imu_; }
@@ -130,6 +145,7 @@ class Vehicle {
   double filter_dt_s_ = 0.0;
   bool calibrate_gyro_ = false;
   Tick calibration_ticks_ = 0;
+  ControllerKind controller_kind_;
   std::unique_ptr<Controller> controller_;
   SetpointSchedule schedule_;
 
@@ -143,6 +159,7 @@ class Vehicle {
   StateEstimate estimate_;
   Setpoint setpoint_;
   std::optional<Setpoint> external_;
+  std::optional<RotorSpeeds> external_motors_;
   RotorSpeeds command_{};
   VehicleStatus status_ = VehicleStatus::kOk;
   bool motors_off_ = false;

@@ -1,0 +1,83 @@
+// A Cyclone DDS client of the simulator, for planners, external controllers, the benchmark and
+// the tests: it reads the swarm state, per-drone odometry, poses and status, and sends commands
+// on the per-drone topics or on rt/swarm/cmd. It runs in its own process, like any user's client.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "io/dds/command.h"
+
+namespace cfswarm::dds {
+
+struct DroneSnapshot {
+  std::string id;
+  std::uint8_t state = 0;  // VehicleStatus
+  bool armed = false;
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d w_B = Eigen::Vector3d::Zero();
+  std::int64_t last_command_stamp_ns = 0;
+  std::uint32_t commands_rejected = 0;
+};
+
+struct SwarmSnapshot {
+  std::int64_t stamp_ns = -1;  // simulated time
+  std::uint64_t tick = 0;
+  std::vector<DroneSnapshot> drones;
+  std::uint32_t unknown_id_commands = 0;
+  int IndexOf(const std::string& id) const;
+};
+
+struct OdomSnapshot {
+  std::int64_t stamp_ns = -1;
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d v_B = Eigen::Vector3d::Zero();  // in the body frame (ROS: child frame)
+  Eigen::Vector3d w_B = Eigen::Vector3d::Zero();
+};
+
+struct StatusSnapshot {
+  std::int64_t stamp_ns = -1;
+  bool armed = false, flying = false, crashed = false;
+  std::string state, controller, command_source, last_rejection;
+  double last_command_age = -1;
+  std::uint32_t accepted = 0, rejected = 0;
+  std::array<std::uint32_t, kNumRejections> by_reason{};  // by Rejection
+};
+
+class Client {
+ public:
+  // domain < 0: $ROS_DOMAIN_ID, else 0.
+  explicit Client(int domain = -1);
+  ~Client();
+  Client(const Client&) = delete;
+  Client& operator=(const Client&) = delete;
+
+  // Waits up to timeout_s (wall) for a swarm state stamped after `after_ns`; false on timeout.
+  bool NextSwarmState(std::int64_t after_ns, double timeout_s, SwarmSnapshot* out);
+  bool NextOdom(const std::string& id, std::int64_t after_ns, double timeout_s,
+                OdomSnapshot* out);
+  // Every rt/<id>/pose stamp received since the last call (the reader keeps up to 1000).
+  std::vector<std::int64_t> TakePoseStamps(const std::string& id);
+  bool NextStatus(const std::string& id, double timeout_s, StatusSnapshot* out);
+
+  // Sends on rt/<id>/cmd_* (the topic of the command's kind; waits once, up to 10 s, until the
+  // simulator has matched it so the first command is not lost). False if nobody matched.
+  bool SendToDrone(const std::string& id, const DroneCommand& command);
+  // Sends many drones' commands in one rt/swarm/cmd sample.
+  bool SendToSwarm(const std::vector<std::pair<std::string, DroneCommand>>& commands);
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cfswarm::dds

@@ -1,0 +1,71 @@
+// A command for one drone as it came off the wire, decoded into SI units, and the checks every
+// command passes before it may fly. Plain data and pure functions: no DDS here.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+
+#include "vehicles/rotor_model.h"
+#include "vehicles/setpoint_schedule.h"
+
+namespace cfswarm::dds {
+
+struct DroneCommand {
+  // The values of cfswarm_msgs/SwarmCommand's kinds (io/dds/idl/cfswarm_msgs.idl).
+  enum class Kind : std::uint8_t {
+    kPosition = 1,
+    kFullState = 2,
+    kVelocity = 3,
+    kMotorSpeeds = 4,
+    kTakeoff = 5,
+    kLand = 6,
+    kGoTo = 7,
+    kStop = 8,
+  };
+  Kind kind = Kind::kPosition;
+  std::int64_t stamp_ns = 0;  // the simulated time the command answers; 0: now (free-running)
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  // position, go-to goal; take-off/land: z
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d a_W = Eigen::Vector3d::Zero();
+  double yaw_rad = 0;
+  double yaw_rate_radps = 0;
+  double duration_s = 0;
+  bool relative = false;  // go-to: goal relative to the current set-point
+  RotorSpeeds omega{};    // motor speeds, rad/s
+};
+
+const char* ToString(DroneCommand::Kind kind);
+
+// Why a command was not flown. The order is that of the status message's counters.
+enum class Rejection : std::uint8_t {
+  kNone,
+  kNonFinite,    // NaN or infinity anywhere
+  kOutOfBounds,  // a position outside the world's bounds, a speed or duration beyond the limits
+  kMotorRange,   // a rotor speed outside [0, max_rotor_speed]
+  kStale,        // stamped in the past (or for another lockstep period)
+  kUnsupported,  // the drone's controller does not take that kind of set-point
+};
+constexpr int kNumRejections = 6;
+const char* ToString(Rejection rejection);
+
+struct CommandLimits {
+  Eigen::Vector3d bounds_min_W = Eigen::Vector3d::Constant(-1e3);
+  Eigen::Vector3d bounds_max_W = Eigen::Vector3d::Constant(1e3);
+  double max_speed_mps = 5;
+  double max_acceleration_mps2 = 50;
+  double max_yaw_rate_radps = 10;
+  double max_rotor_speed_radps = 0;
+  double max_duration_s = 3600;
+};
+
+// Checks the numbers of a command (not its stamp): kNone, or why, with a readable message.
+Rejection CheckCommand(const DroneCommand& command, const CommandLimits& limits, std::string* why);
+
+// What a checked command becomes on board: a set-point held until the next (position, full
+// state, velocity), or a high-level action (take-off, land, go-to, stop). Motor speeds are
+// neither. `resting_z_m` is the CoG height on the ground (landing with height 0 goes there).
+bool ToSetpoint(const DroneCommand& command, Setpoint* setpoint);
+bool ToAction(const DroneCommand& command, double resting_z_m, ScheduledAction* action);
+
+}  // namespace cfswarm::dds
