@@ -17,6 +17,6 @@ swarms:
   - id_prefix: cf
     formation: {type: grid, count: 9, columns: 3, spacing: 0.6, origin: [-0.6, -0.6, 0.015]}
     template:
-      profile: crazyflie2
+      profile: crazyflie2_forster  # Förster's rotor constants: the pid and mellinger gains are the firmware's
       controller: mellinger
       estimator: none

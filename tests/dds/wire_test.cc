@@ -1,0 +1,169 @@
+// The simulator's DDS topics follow ROS 2's wire conventions: topic and type names, the field
+// order of every message (against the ROS 2 definitions), and XCDR1 bytes on the wire.
+#include <dds/ddsi/ddsi_serdata.h>
+#include <doctest/doctest.h>
+
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+
+#include "geometry_msgs.h"
+#include "io/dds/bridge.h"
+#include "io/dds/participant.h"
+#include "tests/dds/dds_test_util.h"
+
+namespace cfswarm::dds {
+namespace {
+
+TEST_CASE("dds: ROS 2 topic and type names of a drone and of the simulator") {
+  // ROS topic /cf1/pose is DDS topic rt/cf1/pose; type pkg/msg/Name is pkg::msg::dds_::Name_.
+  const std::vector<std::vector<std::string>> expected = {
+      {"rt/cf1/pose", "geometry_msgs::msg::dds_::PoseStamped_", "state"},
+      {"rt/cf1/odom", "nav_msgs::msg::dds_::Odometry_", "state"},
+      {"rt/cf1/imu", "sensor_msgs::msg::dds_::Imu_", "state"},
+      {"rt/cf1/status", "cfswarm_msgs::msg::dds_::Status_", "state"},
+      {"rt/cf1/cmd_position", "crazyflie_interfaces::msg::dds_::Position_", "command"},
+      {"rt/cf1/cmd_full_state", "crazyflie_interfaces::msg::dds_::FullState_", "command"},
+      {"rt/cf1/cmd_velocity_world", "crazyflie_interfaces::msg::dds_::VelocityWorld_", "command"},
+      {"rt/cf1/cmd_motor_speeds", "cfswarm_msgs::msg::dds_::MotorSpeeds_", "command"},
+      {"rt/cf1/takeoff", "cfswarm_msgs::msg::dds_::Takeoff_", "command"},
+      {"rt/cf1/land", "cfswarm_msgs::msg::dds_::Land_", "command"},
+      {"rt/cf1/go_to", "cfswarm_msgs::msg::dds_::GoTo_", "command"},
+      {"rt/cf1/stop", "cfswarm_msgs::msg::dds_::Stop_", "command"},
+      {"rt/clock", "rosgraph_msgs::msg::dds_::Clock_", "state"},
+      {"rt/swarm/state", "cfswarm_msgs::msg::dds_::SwarmState_", "state"},
+      {"rt/swarm/cmd", "cfswarm_msgs::msg::dds_::SwarmCommand_", "command"},
+  };
+  std::vector<TopicInfo> topics = DroneTopics("cf1");
+  for (const auto& t : SimulatorTopics()) topics.push_back(t);
+  REQUIRE(topics.size() == expected.size());
+  for (std::size_t i = 0; i < topics.size(); ++i) {
+    CAPTURE(expected[i][0]);
+    CHECK(topics[i].name == expected[i][0]);
+    CHECK(topics[i].type_name == expected[i][1]);
+    CHECK(topics[i].command == (expected[i][2] == "command"));
+  }
+}
+
+// The members of every struct in the IDL files, as "type name", module prefixes dropped.
+std::map<std::string, std::vector<std::string>> IdlStructs() {
+  std::map<std::string, std::vector<std::string>> out;
+  for (const char* file : {"builtin_interfaces", "std_msgs", "geometry_msgs", "nav_msgs",
+                           "sensor_msgs", "rosgraph_msgs", "crazyflie_interfaces",
+                           "cfswarm_msgs"}) {
+    std::ifstream in(std::string(CFSWARM_SOURCE_DIR) + "/io/dds/idl/" + file + ".idl");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string text = std::regex_replace(ss.str(), std::regex("//[^\n]*"), "");
+    const std::regex def(R"(struct\s+(\w+)_\s*\{([^}]*)\})");
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), def);
+         it != std::sregex_iterator(); ++it) {
+      std::vector<std::string> members;
+      std::stringstream body((*it)[2].str());
+      std::string decl;
+      while (std::getline(body, decl, ';')) {
+        decl = std::regex_replace(decl, std::regex(R"(\w+::msg::dds_::)"), "");
+        decl = std::regex_replace(decl, std::regex(R"(\s+)"), " ");
+        decl = std::regex_replace(decl, std::regex(R"(^ | $)"), "");
+        if (!decl.empty()) members.push_back(decl);
+      }
+      out[std::string(file) + "/" + (*it)[1].str()] = members;
+    }
+  }
+  return out;
+}
+
+TEST_CASE("dds: IDL field order matches the ROS 2 message definitions") {
+  // ros2/common_interfaces and crazyswarm2's crazyflie_interfaces, field by field (float64 is
+  // IDL double, float32 is float, fixed arrays keep their length).
+  const std::map<std::string, std::vector<std::string>> ros = {
+      {"builtin_interfaces/Time", {"int32 sec", "uint32 nanosec"}},
+      {"builtin_interfaces/Duration", {"int32 sec", "uint32 nanosec"}},
+      {"std_msgs/Header", {"Time_ stamp", "string frame_id"}},
+      {"geometry_msgs/Point", {"double x", "double y", "double z"}},
+      {"geometry_msgs/Vector3", {"double x", "double y", "double z"}},
+      {"geometry_msgs/Quaternion", {"double x", "double y", "double z", "double w"}},
+      {"geometry_msgs/Pose", {"Point_ position", "Quaternion_ orientation"}},
+      {"geometry_msgs/PoseStamped", {"Header_ header", "Pose_ pose"}},
+      {"geometry_msgs/Twist", {"Vector3_ linear", "Vector3_ angular"}},
+      {"geometry_msgs/PoseWithCovariance", {"Pose_ pose", "double covariance[36]"}},
+      {"geometry_msgs/TwistWithCovariance", {"Twist_ twist", "double covariance[36]"}},
+      {"nav_msgs/Odometry",
+       {"Header_ header", "string child_frame_id", "PoseWithCovariance_ pose",
+        "TwistWithCovariance_ twist"}},
+      {"sensor_msgs/Imu",
+       {"Header_ header", "Quaternion_ orientation", "double orientation_covariance[9]",
+        "Vector3_ angular_velocity", "double angular_velocity_covariance[9]",
+        "Vector3_ linear_acceleration", "double linear_acceleration_covariance[9]"}},
+      {"rosgraph_msgs/Clock", {"Time_ clock"}},
+      {"crazyflie_interfaces/Position",
+       {"Header_ header", "float x", "float y", "float z", "float yaw"}},
+      {"crazyflie_interfaces/FullState",
+       {"Header_ header", "Pose_ pose", "Twist_ twist", "Vector3_ acc"}},
+      {"crazyflie_interfaces/VelocityWorld", {"Header_ header", "Vector3_ vel", "float yaw_rate"}},
+  };
+  const auto idl = IdlStructs();
+  for (const auto& [name, fields] : ros) {
+    CAPTURE(name);
+    REQUIRE(idl.count(name) == 1);
+    CHECK(idl.at(name) == fields);
+  }
+  // crazyswarm2's service requests, after the header our topics add.
+  CHECK(idl.at("cfswarm_msgs/Takeoff") ==
+        std::vector<std::string>{"Header_ header", "uint8 group_mask", "float height",
+                                 "Duration_ duration"});
+  CHECK(idl.at("cfswarm_msgs/GoTo") ==
+        std::vector<std::string>{"Header_ header", "uint8 group_mask", "boolean relative",
+                                 "Point_ goal", "float yaw", "Duration_ duration"});
+  // ROS-facing types are keyless and final (XCDR1): no annotation but @final in the IDL.
+  for (const auto& [name, fields] : idl) {
+    for (const auto& f : fields) CHECK(f.find('@') == std::string::npos);
+  }
+}
+
+TEST_CASE("dds: a PoseStamped is XCDR1 on the wire, 84 bytes with frame world") {
+  // 4 bytes encapsulation (CDR little endian: 00 01 00 00), Time 8, string 4 + 6 ("world\0"),
+  // padding to 8, then 7 doubles: 84 bytes, as rmw_cyclonedds writes it.
+  testing::UseDomain(40);
+  Participant p(ResolveDomain(-1));
+  const dds_entity_t topic = p.Topic(&geometry_msgs_msg_dds__PoseStamped__desc, "rt/cf1/pose");
+  const dds_entity_t w = p.Writer(topic, Reliability::kReliable, 1);
+  const dds_entity_t r = p.Reader(topic, Reliability::kReliable, 1);
+  geometry_msgs_msg_dds__PoseStamped_ m{};
+  std::string frame = "world";
+  m.header.stamp = FromNs(1500000000);  // 1.5 s
+  m.header.frame_id = frame.data();
+  m.pose.position = {1.0, 2.0, 3.0};
+  m.pose.orientation = {0.0, 0.0, 0.0, 1.0};
+  REQUIRE(dds_write(w, &m) == DDS_RETCODE_OK);
+  struct ddsi_serdata* sd = nullptr;
+  dds_sample_info_t info;
+  REQUIRE(dds_takecdr(r, &sd, 1, &info, 0) == 1);
+  const std::uint32_t size = ddsi_serdata_size(sd);
+  CHECK(size == 84);
+  std::vector<unsigned char> bytes(size);
+  ddsi_serdata_to_ser(sd, 0, size, bytes.data());
+  ddsi_serdata_unref(sd);
+  CHECK(bytes[0] == 0x00);
+  CHECK(bytes[1] == 0x01);  // CDR_LE: XCDR1 (XCDR2 would be 0x07 or 0x09)
+  std::int32_t sec = 0;
+  std::uint32_t nanosec = 0, len = 0;
+  std::memcpy(&sec, &bytes[4], 4);
+  std::memcpy(&nanosec, &bytes[8], 4);
+  std::memcpy(&len, &bytes[12], 4);
+  CHECK(sec == 1);
+  CHECK(nanosec == 500000000u);
+  CHECK(len == 6);
+  CHECK(std::string(reinterpret_cast<const char*>(&bytes[16])) == "world");
+  double v[7];
+  std::memcpy(v, &bytes[4 + 24], sizeof v);  // position x, y, z, orientation x, y, z, w
+  CHECK(v[0] == 1.0);
+  CHECK(v[1] == 2.0);
+  CHECK(v[2] == 3.0);
+  CHECK(v[6] == 1.0);
+}
+
+}  // namespace
+}  // namespace cfswarm::dds
