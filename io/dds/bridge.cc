@@ -198,7 +198,6 @@ struct DdsBridge::Impl {
   Swarm& swarm;
   DdsSpec spec;
   bool quiet;
-  Participant participant;
   Tick state_div = 10, pose_div = 10, odom_div = 10, imu_div = 10, status_div = 100;
   Tick end_tick = 0;
 
@@ -233,6 +232,8 @@ struct DdsBridge::Impl {
   std::vector<std::string> ids;
   std::vector<cfswarm_msgs_msg_dds__DroneState_> drone_states;
   std::string world_frame = "world";
+  // Declared last, so deleted first: its readers' listeners point at `slots` and `wake`.
+  Participant participant;
 
   std::int64_t StampNs(Tick tick) const {
     const int rate = swarm.clock().rate_hz;
