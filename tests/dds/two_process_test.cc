@@ -196,6 +196,33 @@ TEST_CASE("dds: malformed commands are rejected, counted per drone, and never fl
   CHECK(ReadFile(dir / "dds.csv") == ReadFile(dir / "plain.csv"));
 }
 
+TEST_CASE("dds: a drone that hears nothing for command_timeout lands") {
+  UseDomain(47);
+  const auto dir = ScratchDir("timeout");
+  WriteFile(dir / "s.yaml", Scenario(Drone("cf1", 0, "pid"), 11,
+                                     "dds: {command_timeout: 2, on_timeout: land}\n"));
+  Child sim({"run", (dir / "s.yaml").string(), "--dds", "--realtime"}, dir / "sim.out");
+  Client client;
+  SwarmSnapshot s;
+  REQUIRE_MESSAGE(client.NextSwarmState(-1, 30, &s), sim.output());
+  DroneCommand c;
+  c.kind = DroneCommand::Kind::kPosition;
+  c.p_W = {0, 0, 1};
+  c.stamp_ns = s.stamp_ns;
+  REQUIRE(client.SendToDrone("cf1", c));
+  const std::int64_t sent = s.stamp_ns;
+  // Flying 1.8 s later (within the timeout); after it, down at 0.3 m/s and the motors off.
+  REQUIRE(client.NextSwarmState(sent + 1'800'000'000, 10, &s));
+  CHECK(s.drones[0].p_W.z() > 0.9);
+  CHECK(s.drones[0].armed);
+  REQUIRE(client.NextSwarmState(sent + 8'000'000'000, 10, &s));
+  CHECK(s.drones[0].p_W.z() < 0.05);
+  CHECK_FALSE(s.drones[0].armed);
+  REQUIRE(sim.Wait(30) == 0);
+  CHECK(sim.output().find("cf1: no command for 2.00 s") != std::string::npos);
+  CHECK(sim.output().find("landing") != std::string::npos);
+}
+
 TEST_CASE("dds: lockstep with an external motor-speed controller gives identical runs") {
   UseDomain(43);
   const auto dir = ScratchDir("lockstep");
