@@ -137,13 +137,13 @@ int RunScenario(const RunOptions& options) {
     if (!options.contacts_path.empty())
       contacts = std::make_unique<ContactLog>(options.contacts_path);
 
+    std::vector<std::unique_ptr<RunHook>> hooks;
+    for (const auto& make : options.hooks) hooks.push_back(make(swarm, scenario));
     if (!options.quiet) {
       std::fprintf(stderr, "cfswarm: %s: %d vehicle(s), %.1f s at %d Hz, %d thread(s)%s\n",
                    options.scenario.c_str(), swarm.size(), duration_s, clock.rate_hz, threads,
                    options.realtime ? ", real time" : "");
     }
-    std::vector<std::unique_ptr<RunHook>> hooks;
-    for (const auto& make : options.hooks) hooks.push_back(make(swarm, scenario));
     g_interrupted = 0;
     std::signal(SIGINT, OnInterrupt);
     std::signal(SIGTERM, OnInterrupt);
