@@ -41,6 +41,7 @@ enum class CommandTopic : std::uint8_t {
   kGoTo,
   kStop,
   kSwarm,
+  kDiscovery,  // DDS's built-in publication topic: remote writers, for diagnostics
 };
 
 struct TopicType {
@@ -222,6 +223,7 @@ struct DdsBridge::Impl {
   std::vector<double> resting_z;
   std::uint32_t unknown_ids = 0;
   std::set<std::string> unknown_logged;
+  std::set<std::string> reported_writers;
 
   // Lockstep.
   std::vector<int> lockstep;  // members
@@ -262,6 +264,7 @@ struct DdsBridge::Impl {
                  const dds_topic_descriptor_t* type);
   void Drain();
   void TakeFrom(ReaderSlot& slot);
+  void CheckWriter(const std::string& topic, const std::string& type);
   void Handle(int i, const DroneCommand& c);
   void Reject(int i, Rejection r, const DroneCommand& c, const std::string& why);
   void CheckTimeouts();
@@ -353,6 +356,19 @@ void DdsBridge::Impl::Setup() {
   clock_w = participant.Writer(participant.Topic(&rosgraph_msgs_msg_dds__Clock__desc, kClockTopic),
                                Reliability::kReliable, 1);
   AddReader(-1, CommandTopic::kSwarm, kSwarmCommandTopic, &cfswarm_msgs_msg_dds__SwarmCommand__desc);
+  {
+    // Writers that can never reach a drone (an unknown id, a drone without per-drone topics, a
+    // wrong type name, which DDS would silently not match) are reported once.
+    ReaderSlot& slot = slots.emplace_back();
+    slot.impl = this;
+    slot.topic = CommandTopic::kDiscovery;
+    dds_listener_t* listener = dds_create_listener(&slot);
+    dds_lset_data_available(listener, OnDataAvailable);
+    slot.reader = Check(dds_create_reader(participant.handle(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION,
+                                          nullptr, listener),
+                        "cannot read DDS's publication topic");
+    dds_delete_listener(listener);
+  }
 
   ids.resize(n);
   drone_states.resize(n);
@@ -389,7 +405,62 @@ void DdsBridge::Impl::Drain() {
   }
 }
 
+void DdsBridge::Impl::CheckWriter(const std::string& topic, const std::string& type) {
+  // rt/<id>/<command suffix>, or rt/swarm/cmd.
+  const TopicType* expected = nullptr;
+  std::string id;
+  if (topic == kSwarmCommandTopic) {
+    static const TopicType swarm_cmd{"", &cfswarm_msgs_msg_dds__SwarmCommand__desc};
+    expected = &swarm_cmd;
+  } else if (topic.rfind("rt/", 0) == 0) {
+    const std::size_t slash = topic.find('/', 3);
+    if (slash == std::string::npos) return;
+    id = topic.substr(3, slash - 3);
+    const std::string suffix = topic.substr(slash + 1);
+    for (const auto& t : kCommandTopics) {
+      if (suffix == t.suffix) expected = &t;
+    }
+  }
+  if (expected == nullptr || !reported_writers.insert(topic + " " + type).second) return;
+  if (!id.empty()) {
+    auto it = index_of.find(id);
+    if (it == index_of.end()) {
+      std::fprintf(stderr,
+                   "cfswarm: dds: a writer publishes on %s, but there is no drone '%s' in this "
+                   "swarm: nothing will read it\n",
+                   topic.c_str(), id.c_str());
+      return;
+    }
+    bool served = false;
+    for (const DroneIo& d : drones) served = served || d.vehicle == it->second;
+    if (!served) {
+      std::fprintf(stderr,
+                   "cfswarm: dds: a writer publishes on %s, but drone '%s' has no per-drone topics "
+                   "(dds.drones / --dds-drones); use %s\n",
+                   topic.c_str(), id.c_str(), kSwarmCommandTopic);
+      return;
+    }
+  }
+  if (type != expected->type->m_typename) {
+    std::fprintf(stderr,
+                 "cfswarm: dds: a writer publishes %s on %s, but the simulator reads %s there: "
+                 "DDS will not match them\n",
+                 type.c_str(), topic.c_str(), expected->type->m_typename);
+  }
+}
+
 void DdsBridge::Impl::TakeFrom(ReaderSlot& slot) {
+  if (slot.topic == CommandTopic::kDiscovery) {
+    for (;;) {
+      Taken taken(slot.reader);
+      for (int k = 0; k < taken.size(); ++k) {
+        if (!taken.valid(k)) continue;
+        const auto& e = taken.get<dds_builtintopic_endpoint_t>(k);
+        CheckWriter(e.topic_name ? e.topic_name : "", e.type_name ? e.type_name : "");
+      }
+      if (taken.size() < Taken::kMax) return;
+    }
+  }
   // A reader may hold more than one batch: take until it is empty.
   for (;;) {
     Taken taken(slot.reader);
@@ -421,6 +492,8 @@ void DdsBridge::Impl::TakeFrom(ReaderSlot& slot) {
           break;
         case CommandTopic::kStop:
           Handle(slot.vehicle, Decode(taken.get<cfswarm_msgs_msg_dds__Stop_>(k)));
+          break;
+        case CommandTopic::kDiscovery:
           break;
         case CommandTopic::kSwarm: {
           const auto& m = taken.get<cfswarm_msgs_msg_dds__SwarmCommand_>(k);

@@ -7,7 +7,10 @@
 #include <limits>
 #include <sstream>
 
+#include "crazyflie_interfaces.h"
+#include "geometry_msgs.h"
 #include "io/dds/client.h"
+#include "io/dds/participant.h"
 #include "tests/dds/dds_test_util.h"
 
 namespace cfswarm::dds {
@@ -168,6 +171,12 @@ TEST_CASE("dds: malformed commands are rejected, counted per drone, and never fl
   c = command(Kind::kVelocity);
   REQUIRE(client.SendToDrone("cf2", c));
   REQUIRE(client.SendToSwarm({{"cf99", command(Kind::kPosition)}}));  // no such drone
+  // Writers that can never reach a drone: an unknown id, and a wrong type (DDS would not match).
+  Participant raw(ResolveDomain(-1));
+  raw.Writer(raw.Topic(&crazyflie_interfaces_msg_dds__Position__desc, "rt/cf99/cmd_position"),
+             Reliability::kReliable, 1);
+  raw.Writer(raw.Topic(&geometry_msgs_msg_dds__PoseStamped__desc, "rt/cf2/cmd_position"),
+             Reliability::kReliable, 1);
 
   StatusSnapshot cf1, cf2;
   auto wait_for = [&](const std::string& id, StatusSnapshot* st, std::uint32_t total) {
@@ -192,6 +201,11 @@ TEST_CASE("dds: malformed commands are rejected, counted per drone, and never fl
   const std::string out = sim.output();
   CHECK(out.find("cf1: rejected a position command (non-finite)") != std::string::npos);
   CHECK(out.find("'cf99', which is no drone of this swarm") != std::string::npos);
+  CHECK(out.find("a writer publishes on rt/cf99/cmd_position, but there is no drone 'cf99'") !=
+        std::string::npos);
+  CHECK(out.find("a writer publishes geometry_msgs::msg::dds_::PoseStamped_ on "
+                 "rt/cf2/cmd_position, but the simulator reads "
+                 "crazyflie_interfaces::msg::dds_::Position_ there") != std::string::npos);
   // Nothing of it flew: the run is bit for bit the run without DDS.
   CHECK(ReadFile(dir / "dds.csv") == ReadFile(dir / "plain.csv"));
 }
