@@ -42,7 +42,30 @@ enum class CommandTopic : std::uint8_t {
   kStop,
   kSwarm,
   kDiscovery,  // DDS's built-in publication topic: remote writers, for diagnostics
+  // crazyswarm2's services over ROS 2's request/reply topics, per drone and for all/.
+  kSrvTakeoff,
+  kSrvLand,
+  kSrvGoTo,
+  kSrvNotifySetpointsStop,
 };
+
+struct ServiceType {
+  const char* name;
+  const dds_topic_descriptor_t* request;
+  const dds_topic_descriptor_t* reply;
+};
+// In CommandTopic order from kSrvTakeoff.
+const ServiceType kServices[] = {
+    {"takeoff", &crazyflie_interfaces_srv_dds__Takeoff_Request__desc,
+     &crazyflie_interfaces_srv_dds__Takeoff_Response__desc},
+    {"land", &crazyflie_interfaces_srv_dds__Land_Request__desc,
+     &crazyflie_interfaces_srv_dds__Land_Response__desc},
+    {"go_to", &crazyflie_interfaces_srv_dds__GoTo_Request__desc,
+     &crazyflie_interfaces_srv_dds__GoTo_Response__desc},
+    {"notify_setpoints_stop", &crazyflie_interfaces_srv_dds__NotifySetpointsStop_Request__desc,
+     &crazyflie_interfaces_srv_dds__NotifySetpointsStop_Response__desc},
+};
+constexpr const char* kAllNamespace = "all";
 
 struct TopicType {
   const char* suffix;
@@ -147,6 +170,42 @@ DroneCommand Decode(const cfswarm_msgs_msg_dds__Stop_& m) {
   c.stamp_ns = ToNs(m.header.stamp);
   return c;
 }
+// Service requests carry no stamp: they act now (stamp -1: not an answer to a lockstep period).
+DroneCommand Decode(const crazyflie_interfaces_srv_dds__Takeoff_Request_& m) {
+  DroneCommand c;
+  c.kind = DroneCommand::Kind::kTakeoff;
+  c.stamp_ns = -1;
+  c.p_W.z() = m.height;
+  c.duration_s = ToSeconds(m.duration);
+  return c;
+}
+DroneCommand Decode(const crazyflie_interfaces_srv_dds__Land_Request_& m) {
+  DroneCommand c;
+  c.kind = DroneCommand::Kind::kLand;
+  c.stamp_ns = -1;
+  c.p_W.z() = m.height;
+  c.duration_s = ToSeconds(m.duration);
+  return c;
+}
+DroneCommand Decode(const crazyflie_interfaces_srv_dds__GoTo_Request_& m) {
+  DroneCommand c;
+  c.kind = DroneCommand::Kind::kGoTo;
+  c.stamp_ns = -1;
+  c.relative = m.relative;
+  c.p_W = Vec(m.goal);
+  c.yaw_rad = m.yaw;
+  c.duration_s = ToSeconds(m.duration);
+  return c;
+}
+// notify_setpoints_stop: streaming ends, the high-level commander holds where the set-point is.
+DroneCommand Decode(const crazyflie_interfaces_srv_dds__NotifySetpointsStop_Request_&) {
+  DroneCommand c;
+  c.kind = DroneCommand::Kind::kGoTo;
+  c.stamp_ns = -1;
+  c.relative = true;
+  return c;
+}
+
 DroneCommand Decode(const cfswarm_msgs_msg_dds__DroneCommand_& m) {
   DroneCommand c;
   c.kind = static_cast<DroneCommand::Kind>(m.kind);
@@ -169,13 +228,25 @@ std::vector<TopicInfo> DroneTopics(const std::string& id) {
   for (const auto& t : kStateTopics) out.push_back({TopicName(id, t.suffix), t.type->m_typename});
   for (const auto& t : kCommandTopics)
     out.push_back({TopicName(id, t.suffix), t.type->m_typename, true});
+  for (const auto& srv : kServices) {
+    out.push_back({"rq/" + id + "/" + srv.name + "Request", srv.request->m_typename, true});
+    out.push_back({"rr/" + id + "/" + srv.name + "Reply", srv.reply->m_typename});
+  }
   return out;
 }
 
 std::vector<TopicInfo> SimulatorTopics() {
-  return {{kClockTopic, rosgraph_msgs_msg_dds__Clock__desc.m_typename},
-          {kSwarmStateTopic, cfswarm_msgs_msg_dds__SwarmState__desc.m_typename},
-          {kSwarmCommandTopic, cfswarm_msgs_msg_dds__SwarmCommand__desc.m_typename, true}};
+  std::vector<TopicInfo> out = {
+      {kClockTopic, rosgraph_msgs_msg_dds__Clock__desc.m_typename},
+      {kSwarmStateTopic, cfswarm_msgs_msg_dds__SwarmState__desc.m_typename},
+      {kSwarmCommandTopic, cfswarm_msgs_msg_dds__SwarmCommand__desc.m_typename, true}};
+  for (const auto& srv : kServices) {
+    out.push_back({std::string("rq/") + kAllNamespace + "/" + srv.name + "Request",
+                   srv.request->m_typename, true});
+    out.push_back({std::string("rr/") + kAllNamespace + "/" + srv.name + "Reply",
+                   srv.reply->m_typename});
+  }
+  return out;
 }
 
 std::uint32_t CommandCounters::rejected_total() const {
@@ -189,6 +260,7 @@ struct ReaderSlot {
   dds_entity_t reader = 0;
   int vehicle = -1;  // -1: the swarm-wide topic
   CommandTopic topic = CommandTopic::kSwarm;
+  dds_entity_t reply = 0;  // services: the reply writer
   std::atomic<bool> flag{false};
 };
 
@@ -260,8 +332,11 @@ struct DdsBridge::Impl {
   }
 
   void Setup();
-  void AddReader(int vehicle, CommandTopic topic, const std::string& name,
-                 const dds_topic_descriptor_t* type);
+  ReaderSlot& AddReader(int vehicle, CommandTopic topic, const std::string& name,
+                        const dds_topic_descriptor_t* type);
+  void AddServices(int vehicle, const std::string& ns);
+  template <typename Request, typename Reply>
+  void Serve(ReaderSlot& slot);
   void Drain();
   void TakeFrom(ReaderSlot& slot);
   void CheckWriter(const std::string& topic, const std::string& type);
@@ -287,8 +362,8 @@ extern "C" void OnDataAvailable(dds_entity_t, void* arg) {
 
 }  // namespace
 
-void DdsBridge::Impl::AddReader(int vehicle, CommandTopic topic, const std::string& name,
-                                const dds_topic_descriptor_t* type) {
+ReaderSlot& DdsBridge::Impl::AddReader(int vehicle, CommandTopic topic, const std::string& name,
+                                       const dds_topic_descriptor_t* type) {
   ReaderSlot& slot = slots.emplace_back();
   slot.impl = this;
   slot.vehicle = vehicle;
@@ -299,6 +374,42 @@ void DdsBridge::Impl::AddReader(int vehicle, CommandTopic topic, const std::stri
   slot.reader = participant.Reader(participant.Topic(type, name), Reliability::kBestEffort,
                                    kCommandDepth, listener);
   dds_delete_listener(listener);
+  return slot;
+}
+
+void DdsBridge::Impl::AddServices(int vehicle, const std::string& ns) {
+  for (int k = 0; k < static_cast<int>(std::size(kServices)); ++k) {
+    const ServiceType& srv = kServices[k];
+    const std::string base = ns + "/" + srv.name;
+    ReaderSlot& slot =
+        AddReader(vehicle, static_cast<CommandTopic>(static_cast<int>(CommandTopic::kSrvTakeoff) + k),
+                  "rq/" + base + "Request", srv.request);
+    slot.reply = participant.Writer(participant.Topic(srv.reply, "rr/" + base + "Reply"),
+                                    Reliability::kReliable, kStateDepth);
+  }
+}
+
+template <typename Request, typename Reply>
+void DdsBridge::Impl::Serve(ReaderSlot& slot) {
+  for (;;) {
+    Taken taken(slot.reader);
+    for (int k = 0; k < taken.size(); ++k) {
+      if (!taken.valid(k)) continue;
+      const Request& request = taken.get<Request>(k);
+      const DroneCommand c = Decode(request);
+      if (slot.vehicle >= 0) {
+        Handle(slot.vehicle, c);
+      } else {
+        for (int i = 0; i < swarm.size(); ++i) Handle(i, c);
+      }
+      // The reply echoes the request header, so that the caller's rmw matches it.
+      Reply reply{};
+      reply.client_guid = request.client_guid;
+      reply.sequence_number = request.sequence_number;
+      Check(dds_write(slot.reply, &reply), "service reply");
+    }
+    if (taken.size() < Taken::kMax) return;
+  }
 }
 
 void DdsBridge::Impl::Setup() {
@@ -349,7 +460,9 @@ void DdsBridge::Impl::Setup() {
       AddReader(i, static_cast<CommandTopic>(k), TopicName(d.id, kCommandTopics[k].suffix),
                 kCommandTopics[k].type);
     }
+    AddServices(i, d.id);
   }
+  AddServices(-1, kAllNamespace);
   swarm_state_w = participant.Writer(
       participant.Topic(&cfswarm_msgs_msg_dds__SwarmState__desc, kSwarmStateTopic),
       Reliability::kReliable, 2);
@@ -450,6 +563,22 @@ void DdsBridge::Impl::CheckWriter(const std::string& topic, const std::string& t
 }
 
 void DdsBridge::Impl::TakeFrom(ReaderSlot& slot) {
+  switch (slot.topic) {
+    case CommandTopic::kSrvTakeoff:
+      return Serve<crazyflie_interfaces_srv_dds__Takeoff_Request_,
+                   crazyflie_interfaces_srv_dds__Takeoff_Response_>(slot);
+    case CommandTopic::kSrvLand:
+      return Serve<crazyflie_interfaces_srv_dds__Land_Request_,
+                   crazyflie_interfaces_srv_dds__Land_Response_>(slot);
+    case CommandTopic::kSrvGoTo:
+      return Serve<crazyflie_interfaces_srv_dds__GoTo_Request_,
+                   crazyflie_interfaces_srv_dds__GoTo_Response_>(slot);
+    case CommandTopic::kSrvNotifySetpointsStop:
+      return Serve<crazyflie_interfaces_srv_dds__NotifySetpointsStop_Request_,
+                   crazyflie_interfaces_srv_dds__NotifySetpointsStop_Response_>(slot);
+    default:
+      break;
+  }
   if (slot.topic == CommandTopic::kDiscovery) {
     for (;;) {
       Taken taken(slot.reader);
@@ -494,6 +623,10 @@ void DdsBridge::Impl::TakeFrom(ReaderSlot& slot) {
           Handle(slot.vehicle, Decode(taken.get<cfswarm_msgs_msg_dds__Stop_>(k)));
           break;
         case CommandTopic::kDiscovery:
+        case CommandTopic::kSrvTakeoff:
+        case CommandTopic::kSrvLand:
+        case CommandTopic::kSrvGoTo:
+        case CommandTopic::kSrvNotifySetpointsStop:
           break;
         case CommandTopic::kSwarm: {
           const auto& m = taken.get<cfswarm_msgs_msg_dds__SwarmCommand_>(k);
@@ -549,7 +682,9 @@ void DdsBridge::Impl::Handle(int i, const DroneCommand& c) {
   const std::int64_t period_ns = StampNs(state_div);
   char buf[200];
   // The stamp: the simulated time the command answers.
-  if (spec.lockstep) {
+  if (c.stamp_ns < 0) {
+    // A service request: acts now, answers no lockstep period.
+  } else if (spec.lockstep) {
     if (c.stamp_ns != now_ns) {
       std::snprintf(buf, sizeof buf, "stamped t = %.4f s, but the lockstep period is t = %.4f s",
                     Seconds(c.stamp_ns), Seconds(now_ns));
@@ -604,9 +739,9 @@ void DdsBridge::Impl::Handle(int i, const DroneCommand& c) {
   if (!ok) return Reject(i, Rejection::kUnsupported, c, why);
   ++counters[i].accepted;
   last_command_tick[i] = now;
-  last_command_stamp[i] = c.stamp_ns != 0 ? c.stamp_ns : now_ns;
+  last_command_stamp[i] = c.stamp_ns > 0 ? c.stamp_ns : now_ns;
   timed_out[i] = 0;
-  if (spec.lockstep) {
+  if (spec.lockstep && c.stamp_ns == now_ns) {
     answered[i] = now_ns;
     late[i] = 0;
   }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <thread>
 
 #include "crazyflie_interfaces.h"
 #include "geometry_msgs.h"
@@ -235,6 +236,74 @@ TEST_CASE("dds: a drone that hears nothing for command_timeout lands") {
   REQUIRE(sim.Wait(30) == 0);
   CHECK(sim.output().find("cf1: no command for 2.00 s") != std::string::npos);
   CHECK(sim.output().find("landing") != std::string::npos);
+}
+
+TEST_CASE("dds: crazyswarm2's takeoff and go_to services over ROS 2 request and reply topics") {
+  UseDomain(48);
+  const auto dir = ScratchDir("services");
+  WriteFile(dir / "s.yaml", Scenario(Drone("cf1", 0, "mellinger") + Drone("cf2", 0.5, "mellinger"),
+                                     12, ""));
+  Child sim({"run", (dir / "s.yaml").string(), "--dds", "--realtime"}, dir / "sim.out");
+  // A raw ROS 2-style service client: request header {client guid, sequence number}, then the
+  // request; the reply must echo the header.
+  Participant raw(ResolveDomain(-1));
+  const dds_entity_t takeoff = raw.Writer(
+      raw.Topic(&crazyflie_interfaces_srv_dds__Takeoff_Request__desc, "rq/cf1/takeoffRequest"),
+      Reliability::kReliable, 10);
+  const dds_entity_t takeoff_reply = raw.Reader(
+      raw.Topic(&crazyflie_interfaces_srv_dds__Takeoff_Response__desc, "rr/cf1/takeoffReply"),
+      Reliability::kReliable, 10);
+  const dds_entity_t go_to = raw.Writer(
+      raw.Topic(&crazyflie_interfaces_srv_dds__GoTo_Request__desc, "rq/all/go_toRequest"),
+      Reliability::kReliable, 10);
+  Client client;
+  SwarmSnapshot s;
+  REQUIRE_MESSAGE(client.NextSwarmState(-1, 30, &s), sim.output());
+  auto wait_matched = [](dds_entity_t writer) {
+    for (int k = 0; k < 1000; ++k) {
+      dds_publication_matched_status_t st;
+      dds_get_publication_matched_status(writer, &st);
+      if (st.current_count > 0) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  };
+  REQUIRE(wait_matched(takeoff));
+  REQUIRE(wait_matched(go_to));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let the simulator see us
+  crazyflie_interfaces_srv_dds__Takeoff_Request_ request{};
+  request.client_guid = 0x1234abcd;
+  request.sequence_number = 7;
+  request.height = 0.8f;
+  request.duration = {2, 0};
+  REQUIRE(dds_write(takeoff, &request) == DDS_RETCODE_OK);
+  bool replied = false;
+  for (int k = 0; k < 500 && !replied; ++k) {
+    Taken taken(takeoff_reply);
+    for (int j = 0; j < taken.size(); ++j) {
+      const auto& r = taken.get<crazyflie_interfaces_srv_dds__Takeoff_Response_>(j);
+      replied = replied || (taken.valid(j) && r.client_guid == 0x1234abcd && r.sequence_number == 7);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  CHECK(replied);
+  const std::int64_t t0 = s.stamp_ns;
+  REQUIRE(client.NextSwarmState(t0 + 3'000'000'000, 10, &s));
+  CHECK(s.drones[0].p_W.z() == doctest::Approx(0.8).epsilon(0.02));  // cf1 took off
+  CHECK(s.drones[1].p_W.z() < 0.03);                                 // cf2 did not
+  // all/go_to reaches every drone: cf1 flies 0.3 m in x (relative to its set-point).
+  crazyflie_interfaces_srv_dds__GoTo_Request_ move{};
+  move.client_guid = 1;
+  move.sequence_number = 1;
+  move.relative = true;
+  move.goal = {0.3, 0, 0};
+  move.duration = {2, 0};
+  REQUIRE(dds_write(go_to, &move) == DDS_RETCODE_OK);
+  REQUIRE(client.NextSwarmState(s.stamp_ns + 3'000'000'000, 10, &s));
+  CHECK(s.drones[0].p_W.x() == doctest::Approx(0.3).epsilon(0.02));
+  CHECK(s.drones[0].p_W.z() == doctest::Approx(0.8).epsilon(0.02));
+  CHECK(s.drones[0].commands_rejected == 0);
+  REQUIRE(sim.Wait(30) == 0);
 }
 
 TEST_CASE("dds: lockstep with an external motor-speed controller gives identical runs") {

@@ -3,6 +3,7 @@
 #include <dds/ddsi/ddsi_serdata.h>
 #include <doctest/doctest.h>
 
+#include <cctype>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -19,7 +20,7 @@ namespace {
 
 TEST_CASE("dds: ROS 2 topic and type names of a drone and of the simulator") {
   // ROS topic /cf1/pose is DDS topic rt/cf1/pose; type pkg/msg/Name is pkg::msg::dds_::Name_.
-  const std::vector<std::vector<std::string>> expected = {
+  std::vector<std::vector<std::string>> expected = {
       {"rt/cf1/pose", "geometry_msgs::msg::dds_::PoseStamped_", "state"},
       {"rt/cf1/odom", "nav_msgs::msg::dds_::Odometry_", "state"},
       {"rt/cf1/imu", "sensor_msgs::msg::dds_::Imu_", "state"},
@@ -32,10 +33,28 @@ TEST_CASE("dds: ROS 2 topic and type names of a drone and of the simulator") {
       {"rt/cf1/land", "cfswarm_msgs::msg::dds_::Land_", "command"},
       {"rt/cf1/go_to", "cfswarm_msgs::msg::dds_::GoTo_", "command"},
       {"rt/cf1/stop", "cfswarm_msgs::msg::dds_::Stop_", "command"},
-      {"rt/clock", "rosgraph_msgs::msg::dds_::Clock_", "state"},
-      {"rt/swarm/state", "cfswarm_msgs::msg::dds_::SwarmState_", "state"},
-      {"rt/swarm/cmd", "cfswarm_msgs::msg::dds_::SwarmCommand_", "command"},
   };
+  // crazyswarm2's services, per drone and for all/: ROS 2 service /cf1/takeoff is the request
+  // topic rq/cf1/takeoffRequest and the reply topic rr/cf1/takeoffReply.
+  auto services = [&](const std::string& ns) {
+    for (const char* srv : {"takeoff", "land", "go_to", "notify_setpoints_stop"}) {
+      std::string type;
+      for (const char* p = srv; *p; ++p) {  // snake_case to CamelCase
+        if (*p == '_') continue;
+        type += (p == srv || p[-1] == '_') ? static_cast<char>(std::toupper(*p)) : *p;
+      }
+      if (type == "Goto") type = "GoTo";
+      expected.push_back({"rq/" + ns + "/" + srv + "Request",
+                          "crazyflie_interfaces::srv::dds_::" + type + "_Request_", "command"});
+      expected.push_back({"rr/" + ns + "/" + srv + "Reply",
+                          "crazyflie_interfaces::srv::dds_::" + type + "_Response_", "state"});
+    }
+  };
+  services("cf1");
+  expected.push_back({"rt/clock", "rosgraph_msgs::msg::dds_::Clock_", "state"});
+  expected.push_back({"rt/swarm/state", "cfswarm_msgs::msg::dds_::SwarmState_", "state"});
+  expected.push_back({"rt/swarm/cmd", "cfswarm_msgs::msg::dds_::SwarmCommand_", "command"});
+  services("all");
   std::vector<TopicInfo> topics = DroneTopics("cf1");
   for (const auto& t : SimulatorTopics()) topics.push_back(t);
   REQUIRE(topics.size() == expected.size());
@@ -114,6 +133,13 @@ TEST_CASE("dds: IDL field order matches the ROS 2 message definitions") {
   CHECK(idl.at("cfswarm_msgs/Takeoff") ==
         std::vector<std::string>{"Header_ header", "uint8 group_mask", "float height",
                                  "Duration_ duration"});
+  CHECK(idl.at("crazyflie_interfaces/GoTo_Request") ==
+        std::vector<std::string>{"uint64 client_guid", "int64 sequence_number",
+                                 "uint8 group_mask", "boolean relative", "Point_ goal",
+                                 "float yaw", "Duration_ duration"});
+  CHECK(idl.at("crazyflie_interfaces/Takeoff_Response") ==
+        std::vector<std::string>{"uint64 client_guid", "int64 sequence_number",
+                                 "uint8 structure_needs_at_least_one_member"});
   CHECK(idl.at("cfswarm_msgs/GoTo") ==
         std::vector<std::string>{"Header_ header", "uint8 group_mask", "boolean relative",
                                  "Point_ goal", "float yaw", "Duration_ duration"});
