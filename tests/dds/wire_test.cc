@@ -7,7 +7,6 @@
 #include <cstring>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <sstream>
 
 #include "geometry_msgs.h"
@@ -66,29 +65,47 @@ TEST_CASE("dds: ROS 2 topic and type names of a drone and of the simulator") {
   }
 }
 
-// The members of every struct in the IDL files, as "type name", module prefixes dropped.
+// Whitespace runs to one space, trimmed; module prefixes "pkg::msg::dds_::" dropped.
+std::string Normalize(const std::string& decl) {
+  std::string out;
+  for (char c : decl) {
+    const bool space = std::isspace(static_cast<unsigned char>(c)) != 0;
+    if (space && (out.empty() || out.back() == ' ')) continue;
+    out += space ? ' ' : c;
+  }
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  for (std::size_t colons; (colons = out.find("::")) != std::string::npos;) {
+    std::size_t start = colons;
+    while (start > 0 && out[start - 1] != ' ') --start;
+    out.erase(start, colons + 2 - start);
+  }
+  return out;
+}
+
+// The members of every struct in the IDL files, as "type name", by "file/Struct" (the IDL
+// name without its trailing underscore). A hand-written scan: the IDL here has no nested braces
+// inside a struct.
 std::map<std::string, std::vector<std::string>> IdlStructs() {
   std::map<std::string, std::vector<std::string>> out;
   for (const char* file : {"builtin_interfaces", "std_msgs", "geometry_msgs", "nav_msgs",
                            "sensor_msgs", "rosgraph_msgs", "crazyflie_interfaces",
                            "cfswarm_msgs"}) {
     std::ifstream in(std::string(CFSWARM_SOURCE_DIR) + "/io/dds/idl/" + file + ".idl");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    std::string text = std::regex_replace(ss.str(), std::regex("//[^\n]*"), "");
-    const std::regex def(R"(struct\s+(\w+)_\s*\{([^}]*)\})");
-    for (auto it = std::sregex_iterator(text.begin(), text.end(), def);
-         it != std::sregex_iterator(); ++it) {
+    std::string text, line;
+    while (std::getline(in, line)) text += line.substr(0, line.find("//")) + "\n";
+    for (std::size_t at = 0; (at = text.find("struct ", at)) != std::string::npos;) {
+      const std::size_t open = text.find('{', at), close = text.find('}', open);
+      std::string name = Normalize(text.substr(at + 7, open - at - 7));
+      if (!name.empty() && name.back() == '_') name.pop_back();
       std::vector<std::string> members;
-      std::stringstream body((*it)[2].str());
+      std::stringstream body(text.substr(open + 1, close - open - 1));
       std::string decl;
       while (std::getline(body, decl, ';')) {
-        decl = std::regex_replace(decl, std::regex(R"(\w+::msg::dds_::)"), "");
-        decl = std::regex_replace(decl, std::regex(R"(\s+)"), " ");
-        decl = std::regex_replace(decl, std::regex(R"(^ | $)"), "");
+        decl = Normalize(decl);
         if (!decl.empty()) members.push_back(decl);
       }
-      out[std::string(file) + "/" + (*it)[1].str()] = members;
+      out[std::string(file) + "/" + name] = members;
+      at = close;
     }
   }
   return out;
