@@ -66,8 +66,44 @@ cfswarm_library(cfswarm_io io/yaml_params.cc io/param_files.cc io/scenario.cc io
 target_link_libraries(cfswarm_io PUBLIC cfswarm_swarm yaml-cpp)
 target_compile_definitions(cfswarm_io PRIVATE CFSWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The browser viewer (io/view/, viewer/; README "Viewer"). npm installs three.js and esbuild into
+# the build folder, viewer/build.mjs bundles the page into C++ source, and cfswarm carries it.
+find_program(CFSWARM_NPM npm REQUIRED)
+find_program(CFSWARM_NODE NAMES node nodejs REQUIRED)
+set(CFSWARM_VIEWER_BUILD ${CMAKE_BINARY_DIR}/viewer)
+file(MAKE_DIRECTORY ${CFSWARM_VIEWER_BUILD})
+add_custom_command(OUTPUT ${CFSWARM_VIEWER_BUILD}/npm-ci.stamp
+  COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/viewer/package.json
+          ${PROJECT_SOURCE_DIR}/viewer/package-lock.json ${CFSWARM_VIEWER_BUILD}
+  COMMAND ${CFSWARM_NPM} ci --no-audit --no-fund --loglevel=error
+  COMMAND ${CMAKE_COMMAND} -E touch ${CFSWARM_VIEWER_BUILD}/npm-ci.stamp
+  WORKING_DIRECTORY ${CFSWARM_VIEWER_BUILD}
+  DEPENDS viewer/package.json viewer/package-lock.json
+  COMMENT "npm ci: three.js and esbuild for the viewer")
+file(GLOB CFSWARM_VIEWER_SOURCES CONFIGURE_DEPENDS viewer/src/*.js)
+add_custom_command(OUTPUT ${CFSWARM_VIEWER_BUILD}/page_template.cc ${CFSWARM_VIEWER_BUILD}/viewer.html
+  COMMAND ${CFSWARM_NODE} ${PROJECT_SOURCE_DIR}/viewer/build.mjs ${CFSWARM_VIEWER_BUILD}/node_modules
+          ${CFSWARM_VIEWER_BUILD}/page_template.cc ${CFSWARM_VIEWER_BUILD}/viewer.html
+  DEPENDS viewer/build.mjs viewer/template.html ${CFSWARM_VIEWER_SOURCES}
+          ${CFSWARM_VIEWER_BUILD}/npm-ci.stamp
+  COMMENT "Bundling the viewer page")
+# websocketpp 0.8.2 (Debian 12) does not compile as C++20, so its one file is C++17.
+find_path(CFSWARM_WEBSOCKETPP_INCLUDE websocketpp/server.hpp REQUIRED)
+find_path(CFSWARM_ASIO_INCLUDE asio.hpp REQUIRED)
+add_library(cfswarm_view_server STATIC io/view/live_server.cc)
+set_target_properties(cfswarm_view_server PROPERTIES CXX_STANDARD 17)
+target_include_directories(cfswarm_view_server PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(cfswarm_view_server SYSTEM PRIVATE ${CFSWARM_WEBSOCKETPP_INCLUDE}
+                           ${CFSWARM_ASIO_INCLUDE})
+target_compile_definitions(cfswarm_view_server PRIVATE ASIO_STANDALONE)
+target_compile_options(cfswarm_view_server PRIVATE ${CFSWARM_WARNINGS})
+target_link_libraries(cfswarm_view_server PUBLIC Threads::Threads)
+cfswarm_library(cfswarm_view io/view/frame.cc io/view/page_data.cc io/view/replay_page.cc
+  io/view/live_hook.cc ${CFSWARM_VIEWER_BUILD}/page_template.cc)
+target_link_libraries(cfswarm_view PUBLIC cfswarm_io cfswarm_view_server)
+
 add_executable(cfswarm io/cfswarm_main.cc)
-target_link_libraries(cfswarm PRIVATE cfswarm_io)
+target_link_libraries(cfswarm PRIVATE cfswarm_io cfswarm_view)
 target_compile_options(cfswarm PRIVATE ${CFSWARM_WARNINGS})
 
 enable_testing()

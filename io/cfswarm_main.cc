@@ -9,6 +9,8 @@
 #include "io/bench.h"
 #include "io/map_tool.h"
 #include "io/runner.h"
+#include "io/view/live_hook.h"
+#include "io/view/replay_page.h"
 
 namespace {
 
@@ -20,6 +22,7 @@ Usage:
   cfswarm bench [options]               measure speed for a range of swarm sizes and threads
   cfswarm map build DESC.yaml -o OUT.bt  build an OctoMap obstacle map from a description
   cfswarm map stats FILE.bt|FILE.ot     print a map's statistics (cfswarm map --help)
+  cfswarm view LOG.csv [options]        write a self-contained HTML page that replays a log in 3D
   cfswarm --help | --version
 
 run options:
@@ -34,7 +37,20 @@ run options:
   --contacts FILE.csv   write every contact event (time, bodies, impulse, crash)
   --plot FILE.png       plot the run (one vehicle: states against time; a swarm: top view of the
                         tracks and z against time); needs python3-matplotlib
-  --realtime            pace the simulation to the wall clock (default: as fast as possible)
+  --realtime            pace the simulation to the wall clock (default: as fast as possible,
+                        but paced with --view)
+  --quiet               print only errors
+  --view                serve the live 3D view at http://127.0.0.1:8765/ while the run goes
+                        (paces the run to the wall clock unless --no-realtime)
+  --port P              the live view's port (default 8765; 0: any free port)
+  --view-host ADDR      the address it listens on (default 127.0.0.1: this machine only)
+  --no-realtime         with --view: run as fast as possible
+
+view options:
+  --world FILE          draw the world of a world file (worlds/*.yaml) or of a scenario file
+  --contacts FILE.csv   show the contact events of 'run --contacts'
+  -o FILE.html          the page to write (default view.html)
+  --rate HZ             frames per second kept in the page, at most (default 30)
   --quiet               print only errors
 
 bench options:
@@ -110,6 +126,9 @@ int Run(int argc, char** argv) {
   cfswarm::RunOptions options;
   Args args(argc, argv, 2);
   std::string flag;
+  bool view = false;
+  std::optional<bool> realtime;
+  cfswarm::LiveViewOptions view_options;
   while (args.Next(&flag)) {
     if (flag == "--help" || flag == "-h") {
       std::fputs(kHelp, stdout);
@@ -131,7 +150,16 @@ int Run(int argc, char** argv) {
     } else if (flag == "--plot") {
       options.plot_path = args.Value(flag);
     } else if (flag == "--realtime") {
-      options.realtime = true;
+      realtime = true;
+    } else if (flag == "--no-realtime") {
+      realtime = false;
+    } else if (flag == "--view") {
+      view = true;
+    } else if (flag == "--port") {
+      view_options.port = static_cast<int>(ParseInt(flag, args.Value(flag), 0));
+      if (view_options.port > 65535) Usage("--port expects a port number up to 65535");
+    } else if (flag == "--view-host") {
+      view_options.host = args.Value(flag);
     } else if (flag == "--quiet") {
       options.quiet = true;
     } else if (!flag.empty() && flag[0] == '-') {
@@ -143,7 +171,43 @@ int Run(int argc, char** argv) {
     }
   }
   if (options.scenario.empty()) Usage("'run' needs a scenario file");
+  // A live view is watched at the wall clock's pace unless asked otherwise.
+  options.realtime = realtime.value_or(view);
+  if (view) {
+    view_options.quiet = options.quiet;
+    options.hooks.push_back(cfswarm::LiveViewHook(view_options));
+  }
   return cfswarm::RunScenario(options);
+}
+
+int View(int argc, char** argv) {
+  cfswarm::ViewOptions options;
+  Args args(argc, argv, 2);
+  std::string flag;
+  while (args.Next(&flag)) {
+    if (flag == "--help" || flag == "-h") {
+      std::fputs(kHelp, stdout);
+      return 0;
+    } else if (flag == "--world") {
+      options.world_path = args.Value(flag);
+    } else if (flag == "--contacts") {
+      options.contacts_path = args.Value(flag);
+    } else if (flag == "-o" || flag == "--output") {
+      options.out_path = args.Value(flag);
+    } else if (flag == "--rate") {
+      options.rate_hz = ParseDouble(flag, args.Value(flag), 1e-3);
+    } else if (flag == "--quiet") {
+      options.quiet = true;
+    } else if (!flag.empty() && flag[0] == '-') {
+      Usage("unknown option '" + flag + "' for 'view'");
+    } else if (options.log_path.empty()) {
+      options.log_path = flag;
+    } else {
+      Usage("'view' takes one log file, got a second: '" + flag + "'");
+    }
+  }
+  if (options.log_path.empty()) Usage("'view' needs a log file (cfswarm run --log)");
+  return cfswarm::RunView(options);
 }
 
 int Bench(int argc, char** argv) {
@@ -198,6 +262,7 @@ int main(int argc, char** argv) {
   }
   if (command == "run") return Run(argc, argv);
   if (command == "bench") return Bench(argc, argv);
+  if (command == "view") return View(argc, argv);
   if (command == "map") return cfswarm::RunMapTool(std::vector<std::string>(argv + 2, argv + argc));
   Usage("unknown command '" + command + "'");
 }

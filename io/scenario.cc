@@ -824,4 +824,13 @@ Scenario LoadScenario(const std::string& path) {
   return scenario;
 }
 
+WorldSpec LoadWorld(const std::string& path) {
+  const YAML::Node root = LoadYamlFile(path);
+  if (root.IsMap() && (root["vehicles"] || root["swarms"])) return LoadScenario(path).swarm.world;
+  if (!root.IsMap()) FailFile(path, "expected a world (a map of world keys) or a scenario");
+  WorldSpec world;
+  ReadWorld(Reader(path), root, "", SwarmConfig{}.physics_rate_hz, &world);
+  return world;
+}
+
 }  // namespace cfswarm

@@ -72,6 +72,12 @@ struct Scenario {
 
 Scenario LoadScenario(const std::string& path);
 
+// The world of a world file (the keys of `world:` at its top level, as in worlds/*.yaml), or of a
+// scenario file (a map with `vehicles` or `swarms`: its `world:`), with LoadScenario's checks and
+// errors. For tools that draw a world (cfswarm view); a gust's ticks assume the file's physics
+// rate (1000 Hz for a world file).
+WorldSpec LoadWorld(const std::string& path);
+
 // The specs of a group's vehicles at the physics rate (the benchmark re-expands with other counts).
 std::vector<VehicleSpec> ExpandGroup(const VehicleGroup& group, int physics_rate_hz);
 VehicleSpec Instantiate(const VehicleTemplate& vehicle, const std::string& id,

@@ -17,3 +17,6 @@ cfswarm_test_suite(engine cfswarm_engine)
 cfswarm_test_suite(vehicles cfswarm_io)
 cfswarm_test_suite(swarm cfswarm_io)
 cfswarm_test_suite(io cfswarm_io)
+# The viewer: libpng reads headless Chromium's screenshots.
+find_package(PNG REQUIRED)
+cfswarm_test_suite(view cfswarm_view PNG::PNG)
