@@ -68,6 +68,17 @@ struct LiveServer::Impl {
   }
 
   void OnOpen(Handle handle) {
+    // Socket options on the accepted socket (websocketpp's socket-init handler runs before the
+    // accept, on a socket that is not open yet).
+    std::error_code ec;
+    WsServer::connection_ptr con = server.get_con_from_hdl(handle, ec);
+    if (!ec && con) {
+      asio::ip::tcp::socket& socket = con->get_raw_socket();
+      socket.set_option(asio::ip::tcp::no_delay(true), ec);
+      if (send_buffer_bytes > 0) {
+        socket.set_option(asio::socket_base::send_buffer_size(send_buffer_bytes), ec);
+      }
+    }
     Client client;
     client.handle = handle;
     {
@@ -178,13 +189,6 @@ LiveServer::LiveServer(const std::string& host, int port, std::string page, int 
   m.server.init_asio(ec);
   if (ec) throw std::runtime_error("cannot start the server: " + ec.message());
   m.server.set_reuse_addr(true);
-  m.server.set_socket_init_handler([&m](Handle, asio::ip::tcp::socket& socket) {
-    std::error_code option_ec;
-    socket.set_option(asio::ip::tcp::no_delay(true), option_ec);
-    if (m.send_buffer_bytes > 0) {
-      socket.set_option(asio::socket_base::send_buffer_size(m.send_buffer_bytes), option_ec);
-    }
-  });
   m.server.set_http_handler([&m](Handle h) { m.OnHttp(h); });
   m.server.set_validate_handler([&m](Handle h) {
     std::error_code validate_ec;

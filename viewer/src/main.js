@@ -326,6 +326,11 @@ class Viewer {
                      width: w, height: h, pixelRatio: window.devicePixelRatio,
                      viewProjection: viewProjection.elements, drones, ...extra };
     $('report').textContent = JSON.stringify(report);
+    // The same as lines, for readers without JSON: "errors N", "size W H", "t T",
+    // "vp m0 .. m15" (column-major), "drone ID x y z screen_x screen_y status".
+    $('report-text').textContent = [`errors ${this.errors.length}`, `size ${w} ${h}`, `t ${this.time}`,
+        `vp ${viewProjection.elements.join(' ')}`,
+        ...drones.map((d) => `drone ${d.id} ${d.p.join(' ')} ${d.screen.join(' ')} ${d.status}`)].join('\n') + '\n';
     document.title = 'cfswarm report';
   }
 }
