@@ -110,9 +110,11 @@ std::array<double, 2> Project(const double vp[16], const std::array<double, 3>& 
   return {(clip[0] / clip[3] + 1) / 2 * width, (1 - clip[1] / clip[3]) / 2 * height};
 }
 
-// A drone body's blue (0x1e63d6, lit): blue well above red and green.
+// A drone body's blue (0x1e63d6; lit about (25, 87, 188) on top, (34, 64, 110) on a side): blue
+// well above red and green, and little red. The trails' lighter blue, blended over the ground at
+// half opacity (about (115, 150, 195)), is not.
 bool DroneBlue(const std::array<int, 3>& rgb) {
-  return rgb[2] >= rgb[0] + 50 && rgb[2] >= rgb[1] + 30;
+  return rgb[0] < 90 && rgb[2] >= rgb[0] + 60 && rgb[2] >= rgb[1] + 30;
 }
 
 // Whether any pixel within `radius` of (x, y) is drone blue.
