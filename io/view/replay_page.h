@@ -16,8 +16,8 @@ struct ViewOptions {
   std::string contacts_path;  // cfswarm run --contacts ("" : none)
   std::string out_path = "view.html";
   double rate_hz = 30;  // frames per second of the page, at most
-  // Vehicles x frames kept in the page: 29 bytes each (float32 position, int16 attitude, status),
-  // 39 in base64, so about 156 MB of page at the cap.
+  // Vehicles x frames kept in the page: 21 bytes each (float32 position, int16 attitude, status),
+  // 28 in base64, so about 112 MB of page at the cap.
   std::size_t max_samples = 4'000'000;
   bool quiet = false;
 };

@@ -162,7 +162,7 @@ class Viewer {
     const radius = Math.max(0.6, 0.5 * size.length());
     const fov = THREE.MathUtils.degToRad(this.camera.fov);
     const fit = Math.min(fov, 2 * Math.atan(Math.tan(fov / 2) * this.camera.aspect));
-    const distance = 1.6 * radius / Math.sin(fit / 2);
+    const distance = 1.25 * radius / Math.sin(fit / 2);
     const dir = new THREE.Vector3(-0.35, -1, 0.9).normalize();
     this.camera.position.copy(center).addScaledVector(dir, distance);
     this.camera.near = Math.max(0.005, distance / 1000);
