@@ -162,7 +162,7 @@ class Viewer {
     const radius = Math.max(0.6, 0.5 * size.length());
     const fov = THREE.MathUtils.degToRad(this.camera.fov);
     const fit = Math.min(fov, 2 * Math.atan(Math.tan(fov / 2) * this.camera.aspect));
-    const distance = 1.25 * radius / Math.sin(fit / 2);
+    const distance = 1.1 * radius / Math.sin(fit / 2);
     const dir = new THREE.Vector3(-0.35, -1, 0.9).normalize();
     this.camera.position.copy(center).addScaledVector(dir, distance);
     this.camera.near = Math.max(0.005, distance / 1000);
@@ -193,7 +193,10 @@ class Viewer {
     for (let i = 0; i < n; ++i) {
       p.set(this.pos[3 * i], this.pos[3 * i + 1], this.pos[3 * i + 2]);
       q.set(this.quat[4 * i + 1], this.quat[4 * i + 2], this.quat[4 * i + 3], this.quat[4 * i]);
+      // The selected drone is drawn larger, and yellow.
+      if (i === this.selected) s.setScalar(1.8 * this.scale);
       m.compose(p, q, s);
+      if (i === this.selected) s.setScalar(this.scale);
       this.bodies.setMatrixAt(i, m);
       for (let k = 0; k < 4; ++k) {
         const o = ROTOR_OFFSETS[k];
