@@ -114,8 +114,8 @@ std::string LiveHelloJson(const Swarm& swarm, const std::string& scenario, doubl
     const Eigen::Vector3d& p = swarm.state(i).p_W;
     spawn += JsonNumber(p.x()) + "," + JsonNumber(p.y()) + "," + JsonNumber(p.z());
   }
-  return "{\"type\":\"hello\",\"version\":1,\"scenario\":" + JsonString(scenario) +
-         ",\"ids\":[" + ids + "],\"physics_rate_hz\":" + std::to_string(swarm.clock().rate_hz) +
+  return "{\"type\":\"hello\",\"version\":1,\"scenario\":" + JsonString(scenario) + ",\"ids\":[" +
+         ids + "],\"physics_rate_hz\":" + std::to_string(swarm.clock().rate_hz) +
          ",\"duration_s\":" + JsonNumber(duration_s) + ",\"spawn\":[" + spawn +
          "],\"world\":" + world_json + "}";
 }

@@ -51,7 +51,8 @@ class CsvFile {
     std::vector<int> index;
     for (const std::string_view name : names) {
       const auto it = std::find(fields_.begin(), fields_.end(), name);
-      if (it == fields_.end()) Fail("no column '" + std::string(name) + "' (is this " + what + "?)");
+      if (it == fields_.end())
+        Fail("no column '" + std::string(name) + "' (is this " + what + "?)");
       index.push_back(static_cast<int>(it - fields_.begin()));
     }
     header_fields_ = fields_.size();
@@ -196,7 +197,9 @@ ReplayLog ReadReplayLog(const std::string& path, double rate_hz, std::size_t max
     auto it = index.find(id);
     if (it == index.end()) {
       // Vehicles are those of the first tick's rows.
-      if (ticks > 1) csv.Fail("vehicle '" + id + "' has no row at the first time, " + JsonNumber(first_t) + " s");
+      if (ticks > 1)
+        csv.Fail("vehicle '" + id + "' has no row at the first time, " + JsonNumber(first_t) +
+                 " s");
       it = index.emplace(id, static_cast<int>(log.ids.size())).first;
       log.ids.push_back(id);
       p.insert(p.end(), 3, 0.0f);
@@ -207,8 +210,10 @@ ReplayLog ReadReplayLog(const std::string& path, double rate_hz, std::size_t max
     const int i = it->second;
     if (seen[i]) csv.Fail("vehicle '" + id + "' has two rows at t = " + JsonNumber(t) + " s");
     seen[i] = 1;
-    for (int k = 0; k < 3; ++k) p[3 * i + k] = static_cast<float>(csv.Number(col[kX + k], kNames[kX + k]));
-    for (int k = 0; k < 4; ++k) q[4 * i + k] = static_cast<float>(csv.Number(col[kQw + k], kNames[kQw + k]));
+    for (int k = 0; k < 3; ++k)
+      p[3 * i + k] = static_cast<float>(csv.Number(col[kX + k], kNames[kX + k]));
+    for (int k = 0; k < 4; ++k)
+      q[4 * i + k] = static_cast<float>(csv.Number(col[kQw + k], kNames[kQw + k]));
     if (status_col >= 0) {
       const std::string_view text = csv.fields()[status_col];
       const auto* name = std::find(std::begin(kStatusNames), std::end(kStatusNames), text);
@@ -232,8 +237,8 @@ std::vector<ContactRow> ReadContacts(const std::string& path) {
   CsvFile csv(path);
   enum { kT, kA, kB, kImpulse, kX, kY, kZ, kCrash };
   static const char* const kNames[] = {"t", "a", "b", "impulse", "x", "y", "z", "crash"};
-  const std::vector<int> col = csv.Columns({"t", "a", "b", "impulse", "x", "y", "z", "crash"},
-                                           "a cfswarm contacts file");
+  const std::vector<int> col =
+      csv.Columns({"t", "a", "b", "impulse", "x", "y", "z", "crash"}, "a cfswarm contacts file");
   std::vector<ContactRow> rows;
   while (csv.Next()) {
     if (csv.fields().size() == 1 && csv.fields()[0].empty()) continue;
@@ -244,9 +249,11 @@ std::vector<ContactRow> ReadContacts(const std::string& path) {
     row.a = std::string(csv.fields()[col[kA]]);
     row.b = std::string(csv.fields()[col[kB]]);
     row.impulse_Ns = csv.Number(col[kImpulse], kNames[kImpulse]);
-    for (int k = 0; k < 3; ++k) row.p_W[k] = static_cast<float>(csv.Number(col[kX + k], kNames[kX + k]));
+    for (int k = 0; k < 3; ++k)
+      row.p_W[k] = static_cast<float>(csv.Number(col[kX + k], kNames[kX + k]));
     const std::string_view crash = csv.fields()[col[kCrash]];
-    if (crash != "0" && crash != "1") csv.Fail("column 'crash': expected 0 or 1, got '" + std::string(crash) + "'");
+    if (crash != "0" && crash != "1")
+      csv.Fail("column 'crash': expected 0 or 1, got '" + std::string(crash) + "'");
     row.crash = crash == "1";
     rows.push_back(std::move(row));
   }
@@ -271,11 +278,14 @@ std::string ReplayJson(const ReplayLog& log, const std::vector<ContactRow>& cont
   json += ",\"status_names\":[\"ok\",\"crashed\",\"out_of_bounds\",\"non_finite\"]";
   std::vector<float> points;
   for (const ContactRow& c : contacts) points.insert(points.end(), c.p_W, c.p_W + 3);
-  json += ",\"contacts\":{\"t\":" + JsonArray(contacts, [](const ContactRow& c) { return JsonNumber(c.t_s); });
+  json += ",\"contacts\":{\"t\":" +
+          JsonArray(contacts, [](const ContactRow& c) { return JsonNumber(c.t_s); });
   json += ",\"a\":" + JsonArray(contacts, [](const ContactRow& c) { return JsonString(c.a); });
   json += ",\"b\":" + JsonArray(contacts, [](const ContactRow& c) { return JsonString(c.b); });
-  json += ",\"impulse\":" + JsonArray(contacts, [](const ContactRow& c) { return JsonNumber(c.impulse_Ns); });
-  json += ",\"crash\":" + JsonArray(contacts, [](const ContactRow& c) { return std::string(c.crash ? "1" : "0"); });
+  json += ",\"impulse\":" +
+          JsonArray(contacts, [](const ContactRow& c) { return JsonNumber(c.impulse_Ns); });
+  json += ",\"crash\":" +
+          JsonArray(contacts, [](const ContactRow& c) { return std::string(c.crash ? "1" : "0"); });
   json += ",\"p\":\"" + ArrayBase64(points) + "\"}";
   json += ",\"world\":" + (world_json.empty() ? std::string("{\"ground\":true}") : world_json);
   return json + "}";
@@ -288,8 +298,8 @@ int RunView(const ViewOptions& options) {
       std::fprintf(stderr,
                    "cfswarm: view: %s: %zu vehicles at %.3g Hz would pass the page's cap of %zu "
                    "samples (vehicles x frames): frames kept at %.3g Hz instead\n",
-                   options.log_path.c_str(), log.ids.size(), std::min(options.rate_hz, log.log_rate_hz),
-                   options.max_samples, log.rate_hz);
+                   options.log_path.c_str(), log.ids.size(),
+                   std::min(options.rate_hz, log.log_rate_hz), options.max_samples, log.rate_hz);
     }
     std::vector<ContactRow> contacts;
     if (!options.contacts_path.empty()) contacts = ReadContacts(options.contacts_path);

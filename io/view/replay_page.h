@@ -29,11 +29,12 @@ struct ReplayLog {
   std::vector<double> times;     // s, increasing
   std::vector<float> p_W;        // [frame][vehicle][x, y, z], m
   std::vector<std::int16_t> q;   // [frame][vehicle][w, x, y, z] * 32767
-  std::vector<std::uint8_t> status;  // [frame][vehicle]: 0 ok, 1 crashed, 2 out_of_bounds, 3 non_finite
-  double log_rate_hz = 0;        // rows per vehicle per second in the file (from its first ticks)
-  double rate_hz = 0;            // frames per second kept (log_rate_hz when it is not resampled)
-  std::size_t rows = 0;          // data rows read
-  bool capped = false;           // thinned below the requested rate to stay under max_samples
+  std::vector<std::uint8_t>
+      status;              // [frame][vehicle]: 0 ok, 1 crashed, 2 out_of_bounds, 3 non_finite
+  double log_rate_hz = 0;  // rows per vehicle per second in the file (from its first ticks)
+  double rate_hz = 0;      // frames per second kept (log_rate_hz when it is not resampled)
+  std::size_t rows = 0;    // data rows read
+  bool capped = false;     // thinned below the requested rate to stay under max_samples
 };
 
 // Reads a state log. Throws InputError "file:line: message" for a missing file, a missing column,

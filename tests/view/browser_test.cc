@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "io/view/replay_page.h"
 #include "tests/view/view_test_util.h"
 
 namespace cfswarm {
@@ -44,6 +45,7 @@ struct Drone {
 
 struct Report {
   int errors = -1;
+  long long tick = -1;  // live: the frame drawn
   int width = 0, height = 0;
   double t = -1;
   double vp[16] = {};
@@ -65,6 +67,7 @@ bool ParseReport(const std::string& dom, Report* report) {
     if (key == "errors") in >> report->errors;
     if (key == "size") in >> report->width >> report->height;
     if (key == "t") in >> report->t;
+    if (key == "tick") in >> report->tick;
     if (key == "vp") {
       for (double& m : report->vp) in >> m;
     }
@@ -136,15 +139,16 @@ TEST_CASE("the replay page shows the drones where the log puts them, in headless
                   "chromium is not installed: scripts/test installs it (Debian package "
                   "'chromium'), or set CFSWARM_CHROMIUM");
   view_test::ScratchDir dir("browser");
-  const std::string scenario = std::string(CFSWARM_SOURCE_DIR) + "/tests/view/data/three_drones.yaml";
+  const std::string scenario =
+      std::string(CFSWARM_SOURCE_DIR) + "/tests/view/data/three_drones.yaml";
   const std::string log = dir / "three.csv", contacts = dir / "contacts.csv",
                     page = dir / "view.html";
   const auto run = RunCommand(std::string(CFSWARM_BINARY) + " run " + Quote(scenario) + " --log " +
                               Quote(log) + " --contacts " + Quote(contacts) + " --quiet");
   REQUIRE_MESSAGE(run.status == 0, run.output);
-  const auto view = RunCommand(std::string(CFSWARM_BINARY) + " view " + Quote(log) + " --world " +
-                               Quote(scenario) + " --contacts " + Quote(contacts) + " -o " +
-                               Quote(page));
+  const auto view =
+      RunCommand(std::string(CFSWARM_BINARY) + " view " + Quote(log) + " --world " +
+                 Quote(scenario) + " --contacts " + Quote(contacts) + " -o " + Quote(page));
   REQUIRE_MESSAGE(view.status == 0, view.output);
   CHECK(view.output.find("3 vehicles") != std::string::npos);
 
@@ -155,8 +159,7 @@ TEST_CASE("the replay page shows the drones where the log puts them, in headless
   CHECK(html.find("\"mode\":\"replay\"") != std::string::npos);
 
   const std::string url = "file://" + page + "#t=3&report&size=800x450";
-  const auto dom =
-      RunCommand(ChromiumCommand(chromium, dir / "profile1", "--dump-dom", url));
+  const auto dom = RunCommand(ChromiumCommand(chromium, dir / "profile1", "--dump-dom", url));
   Report report;
   REQUIRE_MESSAGE(ParseReport(dom.output, &report),
                   ("the page wrote no report; Chromium said:\n" + dom.output.substr(0, 4000)));
@@ -183,8 +186,8 @@ TEST_CASE("the replay page shows the drones where the log puts them, in headless
                    report.drones["cf1"].screen[1] - report.drones["cf3"].screen[1]) > 50);
 
   const std::string png = dir / "view.png";
-  const auto shot = RunCommand(
-      ChromiumCommand(chromium, dir / "profile2", "--screenshot=" + Quote(png), url));
+  const auto shot =
+      RunCommand(ChromiumCommand(chromium, dir / "profile2", "--screenshot=" + Quote(png), url));
   view_test::Image image;
   REQUIRE_MESSAGE(view_test::ReadPng(png, &image), shot.output.substr(0, 4000));
   REQUIRE(image.width >= report.width);
@@ -201,6 +204,43 @@ TEST_CASE("the replay page shows the drones where the log puts them, in headless
     // drone blue: the check can fail.
     const auto beside = Project(report.vp, {p[0], p[1] + 0.25, p[2]}, report.width, report.height);
     CHECK_FALSE(DroneBlueNear(image, beside[0], beside[1], 2));
+  }
+}
+
+TEST_CASE("the live page in headless Chromium draws the streamed poses of the running simulation") {
+  const std::string chromium = Chromium();
+  REQUIRE_MESSAGE(!chromium.empty(),
+                  "chromium is not installed: scripts/test installs it (Debian package "
+                  "'chromium'), or set CFSWARM_CHROMIUM");
+  view_test::ScratchDir dir("browser_live");
+  RunOptions run;
+  run.scenario = std::string(CFSWARM_SOURCE_DIR) + "/tests/view/data/three_drones.yaml";
+  run.duration_s = 8.0;  // Chromium keeps the page until the WebSocket closes: the run's end
+  run.realtime = true;
+  run.log_path = dir / "log.csv";
+  run.log_rate_hz = 1000;  // every tick
+  view_test::LiveRun live(run, LiveViewOptions{});
+  const int port = live.port();
+  REQUIRE(port > 0);
+  // The page reports the first frame at t >= 1 s that it draws.
+  const auto dom = RunCommand(
+      ChromiumCommand(chromium, dir / "profile", "--dump-dom",
+                      "http://127.0.0.1:" + std::to_string(port) + "/#report&t=1&size=800x450"));
+  CHECK(live.Join() == 0);
+  Report report;
+  REQUIRE_MESSAGE(ParseReport(dom.output, &report),
+                  ("the live page wrote no report; Chromium said:\n" + dom.output.substr(0, 4000)));
+  CHECK(report.errors == 0);
+  REQUIRE(report.tick >= 1000);
+  REQUIRE(report.tick <= 8000);
+  CHECK(report.t == doctest::Approx(report.tick / 1000.0));
+  const ReplayLog log = ReadReplayLog(dir / "log.csv", 0, 1'000'000'000);
+  REQUIRE(log.ids.size() == 3);
+  for (std::size_t i = 0; i < 3; ++i) {
+    REQUIRE(report.drones.count(log.ids[i]) == 1);
+    const Drone& d = report.drones.at(log.ids[i]);
+    const std::size_t row = static_cast<std::size_t>(report.tick) * 3 + i;
+    for (int k = 0; k < 3; ++k) CHECK(static_cast<float>(d.p[k]) == log.p_W[3 * row + k]);
   }
 }
 

@@ -12,7 +12,8 @@ namespace cfswarm {
 namespace {
 
 Swarm ThreeDrones() {
-  Scenario scenario = LoadScenario(std::string(CFSWARM_SOURCE_DIR) + "/tests/view/data/three_drones.yaml");
+  Scenario scenario =
+      LoadScenario(std::string(CFSWARM_SOURCE_DIR) + "/tests/view/data/three_drones.yaml");
   return Swarm(std::move(scenario.swarm), 1);
 }
 

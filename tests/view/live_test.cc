@@ -16,41 +16,12 @@
 namespace cfswarm {
 namespace {
 
-using namespace std::chrono_literals;
-
-// Runs a scenario with the live view on a free port in a thread of its own; joins at the end.
-class LiveRun {
- public:
-  LiveRun(RunOptions run, LiveViewOptions view) : stats_(std::make_shared<LiveServerStats>()) {
-    view.port = 0;
-    view.quiet = true;
-    view.stats_out = stats_;
-    view.on_listening = [this](int port) { port_.set_value(port); };
-    run.quiet = true;
-    run.hooks.push_back(LiveViewHook(view));
-    thread_ = std::jthread([this, run] { status_ = RunScenario(run); });
-  }
-  // The port, once the server listens (0 if it did not within 60 s).
-  int port() {
-    auto future = port_.get_future();
-    return future.wait_for(60s) == std::future_status::ready ? future.get() : 0;
-  }
-  int Join() {
-    thread_.join();
-    return status_;
-  }
-  const LiveServerStats& stats() const { return *stats_; }
-
- private:
-  std::shared_ptr<LiveServerStats> stats_;
-  std::promise<int> port_;
-  int status_ = -1;
-  std::jthread thread_;
-};
+using view_test::LiveRun;
 
 std::string Data(const std::string& file) { return std::string(CFSWARM_SOURCE_DIR) + "/" + file; }
 
-TEST_CASE("live: the page over HTTP, a hello with ids and world, then frames with the run's poses") {
+TEST_CASE(
+    "live: the page over HTTP, a hello with ids and world, then frames with the run's poses") {
   view_test::ScratchDir dir("live");
   RunOptions run;
   run.scenario = Data("tests/view/data/three_drones.yaml");
@@ -104,7 +75,8 @@ TEST_CASE("live: the page over HTTP, a hello with ids and world, then frames wit
       // The same double, rounded to float32 on both sides.
       for (int j = 0; j < 3; ++j) CHECK(f.vehicles[i].p_W[j] == log.p_W[3 * row + j]);
       for (int j = 0; j < 4; ++j) {
-        CHECK(f.vehicles[i].q_WB[j] == doctest::Approx(log.q[4 * row + j] / 32767.0).epsilon(1e-4).scale(1));
+        CHECK(f.vehicles[i].q_WB[j] ==
+              doctest::Approx(log.q[4 * row + j] / 32767.0).epsilon(1e-4).scale(1));
       }
       CHECK(f.vehicles[i].status == log.status[row]);
     }
@@ -160,7 +132,7 @@ TEST_CASE("live: a stalled client only loses frames, the run and the other clien
   INFO("frames published " << stats.published << ", stalled: sent " << s.sent << " dropped "
                            << s.dropped << "; reader: sent " << r.sent << " dropped " << r.dropped);
   MESSAGE("stalled: sent " << s.sent << ", dropped " << s.dropped << "; reader: sent " << r.sent
-                            << ", dropped " << r.dropped << "; published " << stats.published);
+                           << ", dropped " << r.dropped << "; published " << stats.published);
   CHECK(s.dropped >= 5);
   CHECK(s.sent < 20);  // what the small socket buffers hold
   CHECK(frames >= 5);

@@ -85,8 +85,9 @@ TEST_CASE("a log too big for the page is thinned below the cap, with its rate ha
 
 TEST_CASE("a vehicle missing from a tick keeps its last pose") {
   ScratchDir dir("missing");
-  WriteFile(dir / "log.csv", std::string(kHeader) + "0,a,0,0,0,1,0,0,0,0,ok\n0,b,5,0,0,1,0,0,0,0,ok\n"
-                                                    "0.5,a,1,0,0,1,0,0,0,0,ok\n");
+  WriteFile(dir / "log.csv", std::string(kHeader) +
+                                 "0,a,0,0,0,1,0,0,0,0,ok\n0,b,5,0,0,1,0,0,0,0,ok\n"
+                                 "0.5,a,1,0,0,1,0,0,0,0,ok\n");
   const ReplayLog log = ReadReplayLog(dir / "log.csv", 30, 1000);
   REQUIRE(log.times.size() == 2);
   CHECK(log.p_W[3 * 2 + 0] == 1.0f);  // a moved
@@ -99,26 +100,38 @@ TEST_CASE("bad logs are errors that name the file and the line") {
   WriteFile(dir / "empty.csv", "");
   CHECK(ErrorOf(dir / "empty.csv").find("empty.csv: empty file") != std::string::npos);
   WriteFile(dir / "columns.csv", "t,id,x,y,z\n0,a,0,0,0\n");
-  CHECK(ErrorOf(dir / "columns.csv") == dir / "columns.csv" + ":1: no column 'qw' (is this a cfswarm state log?)");
-  WriteFile(dir / "number.csv", std::string(kHeader) + "0,a,0,0,0,1,0,0,0,0,ok\n0.01,a,0,zero,0,1,0,0,0,0,ok\n");
-  CHECK(ErrorOf(dir / "number.csv") == dir / "number.csv" + ":3: column 'y': 'zero' is not a number");
+  CHECK(ErrorOf(dir / "columns.csv") ==
+        dir / "columns.csv" + ":1: no column 'qw' (is this a cfswarm state log?)");
+  WriteFile(dir / "number.csv",
+            std::string(kHeader) + "0,a,0,0,0,1,0,0,0,0,ok\n0.01,a,0,zero,0,1,0,0,0,0,ok\n");
+  CHECK(ErrorOf(dir / "number.csv") ==
+        dir / "number.csv" + ":3: column 'y': 'zero' is not a number");
   WriteFile(dir / "fields.csv", std::string(kHeader) + "0,a,0,0,0,1,0\n");
   CHECK(ErrorOf(dir / "fields.csv") == dir / "fields.csv" + ":2: 7 fields, the header has 11");
-  WriteFile(dir / "back.csv", std::string(kHeader) + "1,a,0,0,0,1,0,0,0,0,ok\n0.5,a,0,0,0,1,0,0,0,0,ok\n");
-  CHECK(ErrorOf(dir / "back.csv").find("back.csv:3: time 0.5 s comes after 1 s") != std::string::npos);
+  WriteFile(dir / "back.csv",
+            std::string(kHeader) + "1,a,0,0,0,1,0,0,0,0,ok\n0.5,a,0,0,0,1,0,0,0,0,ok\n");
+  CHECK(ErrorOf(dir / "back.csv").find("back.csv:3: time 0.5 s comes after 1 s") !=
+        std::string::npos);
   WriteFile(dir / "status.csv", std::string(kHeader) + "0,a,0,0,0,1,0,0,0,0,lost\n");
-  CHECK(ErrorOf(dir / "status.csv").find(":2: column 'status': unknown status 'lost'") != std::string::npos);
-  WriteFile(dir / "twice.csv", std::string(kHeader) + "0,a,0,0,0,1,0,0,0,0,ok\n0,a,0,0,0,1,0,0,0,0,ok\n");
-  CHECK(ErrorOf(dir / "twice.csv").find(":3: vehicle 'a' has two rows at t = 0 s") != std::string::npos);
-  WriteFile(dir / "late.csv", std::string(kHeader) + "0,a,0,0,0,1,0,0,0,0,ok\n1,b,0,0,0,1,0,0,0,0,ok\n");
-  CHECK(ErrorOf(dir / "late.csv").find(":3: vehicle 'b' has no row at the first time") != std::string::npos);
+  CHECK(ErrorOf(dir / "status.csv").find(":2: column 'status': unknown status 'lost'") !=
+        std::string::npos);
+  WriteFile(dir / "twice.csv",
+            std::string(kHeader) + "0,a,0,0,0,1,0,0,0,0,ok\n0,a,0,0,0,1,0,0,0,0,ok\n");
+  CHECK(ErrorOf(dir / "twice.csv").find(":3: vehicle 'a' has two rows at t = 0 s") !=
+        std::string::npos);
+  WriteFile(dir / "late.csv",
+            std::string(kHeader) + "0,a,0,0,0,1,0,0,0,0,ok\n1,b,0,0,0,1,0,0,0,0,ok\n");
+  CHECK(ErrorOf(dir / "late.csv").find(":3: vehicle 'b' has no row at the first time") !=
+        std::string::npos);
   WriteFile(dir / "header.csv", kHeader);
-  CHECK(ErrorOf(dir / "header.csv").find("header.csv: the log has a header but no rows") != std::string::npos);
+  CHECK(ErrorOf(dir / "header.csv").find("header.csv: the log has a header but no rows") !=
+        std::string::npos);
 }
 
 TEST_CASE("contacts are read, and bad ones name the file and line") {
   ScratchDir dir("contacts");
-  WriteFile(dir / "c.csv", "t,a,b,impulse,x,y,z,crash\n0.5,ground,cf1,0.01,1,2,0,1\n0.25,cf1,cf2,0.002,0,0,1,0\n");
+  WriteFile(dir / "c.csv",
+            "t,a,b,impulse,x,y,z,crash\n0.5,ground,cf1,0.01,1,2,0,1\n0.25,cf1,cf2,0.002,0,0,1,0\n");
   const auto rows = ReadContacts(dir / "c.csv");
   REQUIRE(rows.size() == 2);
   CHECK(rows[0].t_s == 0.25);  // in time order
@@ -130,7 +143,8 @@ TEST_CASE("contacts are read, and bad ones name the file and line") {
     ReadContacts(dir / "bad.csv");
     FAIL("no error");
   } catch (const InputError& e) {
-    CHECK(std::string(e.what()) == dir / "bad.csv" + ":2: column 'crash': expected 0 or 1, got 'yes'");
+    CHECK(std::string(e.what()) ==
+          dir / "bad.csv" + ":2: column 'crash': expected 0 or 1, got 'yes'");
   }
 }
 
@@ -145,19 +159,22 @@ TEST_CASE("cfswarm view writes the page, and exits with 2 naming the file on bad
   const std::string html = view_test::ReadFile(page);
   CHECK(html.rfind("<!DOCTYPE html>", 0) == 0);
   CHECK(html.find("/*CFSWARM_DATA*/") == std::string::npos);
-  CHECK(html.find("{\"format\":\"cfswarm-view\",\"version\":1,\"mode\":\"replay\"") != std::string::npos);
+  CHECK(html.find("{\"format\":\"cfswarm-view\",\"version\":1,\"mode\":\"replay\"") !=
+        std::string::npos);
   CHECK(html.find("\"ids\":[\"cf1\",\"cf2\"]") != std::string::npos);
 
   WriteFile(dir / "bad.csv", std::string(kHeader) + "0,a,0,0,0,1,0,0,0,0,ok\nnot a row\n");
   const auto bad = RunCommand(std::string(CFSWARM_BINARY) + " view " + Quote(dir / "bad.csv") +
                               " -o " + Quote(dir / "bad.html"));
   CHECK(bad.status == 2);
-  CHECK(bad.output.find("cfswarm: " + dir / "bad.csv" + ":3: 1 fields, the header has 11") != std::string::npos);
+  CHECK(bad.output.find("cfswarm: " + dir / "bad.csv" + ":3: 1 fields, the header has 11") !=
+        std::string::npos);
   const auto missing = RunCommand(std::string(CFSWARM_BINARY) + " view " + Quote(dir / "none.csv"));
   CHECK(missing.status == 2);
   CHECK(missing.output.find("none.csv: cannot open the file") != std::string::npos);
-  const auto world = RunCommand(std::string(CFSWARM_BINARY) + " view " + Quote(dir / "log.csv") +
-                                " --world " + Quote(dir / "noworld.yaml") + " -o " + Quote(dir / "w.html"));
+  const auto world =
+      RunCommand(std::string(CFSWARM_BINARY) + " view " + Quote(dir / "log.csv") + " --world " +
+                 Quote(dir / "noworld.yaml") + " -o " + Quote(dir / "w.html"));
   CHECK(world.status == 2);
   CHECK(world.output.find("noworld.yaml") != std::string::npos);
   const auto usage = RunCommand(std::string(CFSWARM_BINARY) + " view");

@@ -11,15 +11,22 @@
 #include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <future>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
+
+#include "io/runner.h"
+#include "io/view/live_hook.h"
 
 namespace cfswarm::view_test {
 
@@ -173,7 +180,7 @@ class WsClient {
       }
       std::string data(length, '\0');
       if (length > 0 && !ReadExact(data.data(), length)) return false;
-      if (op == 8) return false;  // close
+      if (op == 8) return false;          // close
       if (op == 9 || op == 10) continue;  // ping, pong
       if (op != 0) *opcode = op;
       *payload += data;
@@ -219,5 +226,36 @@ inline bool ReadPng(const std::string& path, Image* image) {
   png_image_free(&png);
   return ok;
 }
+
+// Runs a scenario with the live view on a free port in a thread of its own; joins at the end.
+class LiveRun {
+ public:
+  LiveRun(RunOptions run, LiveViewOptions view) : stats_(std::make_shared<LiveServerStats>()) {
+    view.port = 0;
+    view.quiet = true;
+    view.stats_out = stats_;
+    view.on_listening = [this](int port) { port_.set_value(port); };
+    run.quiet = true;
+    run.hooks.push_back(LiveViewHook(view));
+    thread_ = std::jthread([this, run] { status_ = RunScenario(run); });
+  }
+  // The port, once the server listens (0 if it did not within 60 s).
+  int port() {
+    auto future = port_.get_future();
+    return future.wait_for(std::chrono::seconds(60)) == std::future_status::ready ? future.get()
+                                                                                  : 0;
+  }
+  int Join() {
+    thread_.join();
+    return status_;
+  }
+  const LiveServerStats& stats() const { return *stats_; }
+
+ private:
+  std::shared_ptr<LiveServerStats> stats_;
+  std::promise<int> port_;
+  int status_ = -1;
+  std::jthread thread_;
+};
 
 }  // namespace cfswarm::view_test

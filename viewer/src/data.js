@@ -18,6 +18,7 @@ export function parseHash(hash) {
     const [key, value] = part.split('=');
     if (key === 't') options.t = Number(value);
     else if (key === 'report') options.report = true;
+    else if (key === 'bench') options.bench = Number(value) || 100;
     else if (key === 'select') options.select = decodeURIComponent(value || '');
     else if (key === 'size') {
       const [w, h] = (value || '').split('x').map(Number);

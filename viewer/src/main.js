@@ -333,6 +333,7 @@ class Viewer {
     // "vp m0 .. m15" (column-major), "drone ID x y z screen_x screen_y status".
     $('report-text').textContent = [`errors ${this.errors.length}`, `size ${w} ${h}`, `t ${this.time}`,
         `vp ${viewProjection.elements.join(' ')}`,
+        ...(extra.tick !== undefined ? [`tick ${extra.tick}`] : []),
         ...drones.map((d) => `drone ${d.id} ${d.p.join(' ')} ${d.screen.join(' ')} ${d.status}`)].join('\n') + '\n';
     document.title = 'cfswarm report';
   }
@@ -402,8 +403,26 @@ function startReplay(data, options) {
   seek(options.t !== undefined ? options.t : replay.startTime());
   if (options.select) viewer.selected = data.ids.indexOf(options.select);
   if (viewer.selected >= 0) { viewer.updateMeshes(); viewer.showSelected(); }
+  // "#bench=N": N frames of playback (update and draw, waiting for the GPU), timed, into the
+  // report: what a frame costs this browser.
+  if (options.bench > 0) {
+    const gl = viewer.renderer.getContext();
+    const pixel = new Uint8Array(4);
+    const t0 = performance.now();
+    let updateMs = 0;
+    for (let k = 0; k < options.bench; ++k) {
+      const u0 = performance.now();
+      seek(replay.startTime() + (k / options.bench) * (duration - replay.startTime()));
+      updateMs += performance.now() - u0;
+      viewer.renderer.render(viewer.scene, viewer.camera);
+      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
+    }
+    const ms = (performance.now() - t0) / options.bench;
+    viewer.writeReport({ bench: { frames: options.bench, ms_per_frame: ms, update_ms: updateMs / options.bench, fps: 1000 / ms } });
+    $('fps').textContent = `bench: ${ms.toFixed(1)} ms per frame (update ${(updateMs / options.bench).toFixed(1)} ms)`;
+  }
   // Playing from the start, or paused at the time the URL gives.
-  viewer.setPlaying(options.t === undefined && !options.report);
+  viewer.setPlaying(options.t === undefined && !options.report && !(options.bench > 0));
   let last = performance.now();
   let rendered = 0;
   const loop = (now) => {
