@@ -169,6 +169,14 @@ TEST_CASE("the replay page shows the drones where the log puts them, in headless
   CHECK(report.width == 800);
   CHECK(report.height == 450);
 
+  // Opened at the start (no trails yet, t = 0), the page reports no error either.
+  const auto start = RunCommand(ChromiumCommand(chromium, dir / "profile0", "--dump-dom",
+                                                "file://" + page + "#report&size=800x450"));
+  Report at_start;
+  REQUIRE_MESSAGE(ParseReport(start.output, &at_start), start.output.substr(0, 4000));
+  CHECK_MESSAGE(at_start.errors == 0, start.output.substr(0, 4000));
+  CHECK(at_start.t == 0);
+
   // The page's poses at t = 3 s are the log's rows at t = 3 s (float32 in the page).
   const auto rows = LogRowsAt(log, "3");
   REQUIRE(rows.size() == 3);

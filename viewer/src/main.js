@@ -225,6 +225,7 @@ class Viewer {
     const { frames, count, stride } = points;  // frames[k] is a Float32Array of n * 3
     const n = this.ids.length;
     const segments = Math.max(0, count - 1) * n;
+    if (segments === 0) { this.trail.visible = false; return; }  // at the first frame
     if (segments * 2 > this.trailCapacity) {
       this.trailCapacity = Math.max(segments * 2, 2 * this.trailCapacity);
       this.trailBuffer = new Float32Array(this.trailCapacity * 3);
