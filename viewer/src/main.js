@@ -72,10 +72,10 @@ class Viewer {
     this.bodies = new THREE.InstancedMesh(bodyGeometry, new THREE.MeshLambertMaterial(), n);
     this.bodies.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
     this.bodies.frustumCulled = false;
-    const rotorGeometry = new THREE.CylinderGeometry(ROTOR_RADIUS, ROTOR_RADIUS, 0.002, 20);
-    rotorGeometry.rotateX(Math.PI / 2);
+    // Rotor discs of 12 triangles, seen from both sides: 48,000 triangles for 1,000 drones.
+    const rotorGeometry = new THREE.CircleGeometry(ROTOR_RADIUS, 12);
     this.rotors = new THREE.InstancedMesh(rotorGeometry,
-        new THREE.MeshLambertMaterial({ transparent: true, opacity: 0.75 }), 4 * n);
+        new THREE.MeshLambertMaterial({ transparent: true, opacity: 0.75, side: THREE.DoubleSide }), 4 * n);
     this.rotors.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
     this.rotors.frustumCulled = false;
     const front = new THREE.Color(0xe04a2a), back = new THREE.Color(0x30343a);
@@ -310,7 +310,9 @@ class Viewer {
       this.fps.value = this.fps.frames * 1000 / (now - this.fps.since);
       this.fps.frames = 0;
       this.fps.since = now;
-      $('fps').textContent = `${this.fps.value.toFixed(0)} fps, update ${this.fps.updateMs.toFixed(1)} ms`;
+      // (Under a headless browser's virtual time the count means nothing: shown from 1 fps.)
+      $('fps').textContent = this.fps.value >= 1
+        ? `${this.fps.value.toFixed(0)} fps, update ${this.fps.updateMs.toFixed(1)} ms` : '';
     }
   }
 
