@@ -198,7 +198,8 @@ LiveServer::LiveServer(const std::string& host, int port, std::string page, int 
   m.server.set_open_handler([&m](Handle h) { m.OnOpen(h); });
   m.server.set_close_handler([&m](Handle h) { m.OnClose(h); });
   m.server.set_fail_handler([&m](Handle h) { m.OnClose(h); });
-  const asio::ip::address address = asio::ip::make_address(host, ec);
+  const asio::ip::address address =
+      asio::ip::make_address(host == "localhost" ? std::string("127.0.0.1") : host, ec);
   if (ec) throw std::runtime_error("'" + host + "' is not an IP address");
   m.server.listen(asio::ip::tcp::endpoint(address, static_cast<unsigned short>(port)), ec);
   if (ec) {

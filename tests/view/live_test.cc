@@ -140,5 +140,16 @@ TEST_CASE("live: a stalled client only loses frames, the run and the other clien
   CHECK(stats.busy == 0);
 }
 
+TEST_CASE("live: a port already taken, or a host that is no address, is an error") {
+  LiveServer first("127.0.0.1", 0, "page", 0);
+  REQUIRE(first.port() > 0);
+  CHECK_THROWS_AS(LiveServer("127.0.0.1", first.port(), "page", 0), std::runtime_error);
+  CHECK_THROWS_AS(LiveServer("no.such.host", 0, "page", 0), std::runtime_error);
+  LiveServer local("localhost", 0, "<html>page</html>", 0);
+  const std::string response = view_test::HttpGet(local.port(), "/");
+  CHECK(response.rfind("HTTP/1.1 200", 0) == 0);
+  CHECK(response.find("<html>page</html>") != std::string::npos);
+}
+
 }  // namespace
 }  // namespace cfswarm
