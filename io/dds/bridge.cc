@@ -40,6 +40,7 @@ enum class CommandTopic : std::uint8_t {
   kLand,
   kGoTo,
   kStop,
+  kCmdVel,
   kSwarm,
   kDiscovery,  // DDS's built-in publication topic: remote writers, for diagnostics
   // crazyswarm2's services over ROS 2's request/reply topics, per drone and for all/.
@@ -82,6 +83,7 @@ const TopicType kCommandTopics[] = {
     {"land", &cfswarm_msgs_msg_dds__Land__desc},
     {"go_to", &cfswarm_msgs_msg_dds__GoTo__desc},
     {"stop", &cfswarm_msgs_msg_dds__Stop__desc},
+    {"cmd_vel", &geometry_msgs_msg_dds__Twist__desc},
 };
 const TopicType kStateTopics[] = {
     {"pose", &geometry_msgs_msg_dds__PoseStamped__desc},
@@ -170,6 +172,17 @@ DroneCommand Decode(const cfswarm_msgs_msg_dds__Stop_& m) {
   c.stamp_ns = ToNs(m.header.stamp);
   return c;
 }
+// ROS's usual cmd_vel (geometry_msgs/Twist, as teleop tools send it): here the world velocity and
+// the yaw rate (angular.z, rad/s). A Twist has no header: it acts now (stamp -1, as a service).
+DroneCommand Decode(const geometry_msgs_msg_dds__Twist_& m) {
+  DroneCommand c;
+  c.kind = DroneCommand::Kind::kVelocity;
+  c.stamp_ns = -1;
+  c.v_W = Vec(m.linear);
+  c.yaw_rate_radps = m.angular.z;
+  return c;
+}
+
 // Service requests carry no stamp: they act now (stamp -1: not an answer to a lockstep period).
 DroneCommand Decode(const crazyflie_interfaces_srv_dds__Takeoff_Request_& m) {
   DroneCommand c;
@@ -621,6 +634,9 @@ void DdsBridge::Impl::TakeFrom(ReaderSlot& slot) {
           break;
         case CommandTopic::kStop:
           Handle(slot.vehicle, Decode(taken.get<cfswarm_msgs_msg_dds__Stop_>(k)));
+          break;
+        case CommandTopic::kCmdVel:
+          Handle(slot.vehicle, Decode(taken.get<geometry_msgs_msg_dds__Twist_>(k)));
           break;
         case CommandTopic::kDiscovery:
         case CommandTopic::kSrvTakeoff:

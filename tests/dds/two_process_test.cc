@@ -303,6 +303,18 @@ TEST_CASE("dds: crazyswarm2's takeoff and go_to services over ROS 2 request and 
   CHECK(s.drones[0].p_W.x() == doctest::Approx(0.3).epsilon(0.02));
   CHECK(s.drones[0].p_W.z() == doctest::Approx(0.8).epsilon(0.02));
   CHECK(s.drones[0].commands_rejected == 0);
+  // ROS's plain cmd_vel (a Twist, as teleop tools send it): cf2 climbs at 0.3 m/s.
+  const dds_entity_t cmd_vel = raw.Writer(
+      raw.Topic(&geometry_msgs_msg_dds__Twist__desc, "rt/cf2/cmd_vel"), Reliability::kReliable, 1);
+  REQUIRE(wait_matched(cmd_vel));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  geometry_msgs_msg_dds__Twist_ twist{};
+  twist.linear.z = 0.3;
+  REQUIRE(dds_write(cmd_vel, &twist) == DDS_RETCODE_OK);
+  const double z0 = s.drones[1].p_W.z();
+  REQUIRE(client.NextSwarmState(s.stamp_ns + 2'000'000'000, 10, &s));
+  CHECK(s.drones[1].p_W.z() > z0 + 0.3);
+  CHECK(s.drones[1].v_W.z() == doctest::Approx(0.3).epsilon(0.1));
   REQUIRE(sim.Wait(30) == 0);
 }
 

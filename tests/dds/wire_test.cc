@@ -32,6 +32,7 @@ TEST_CASE("dds: ROS 2 topic and type names of a drone and of the simulator") {
       {"rt/cf1/land", "cfswarm_msgs::msg::dds_::Land_", "command"},
       {"rt/cf1/go_to", "cfswarm_msgs::msg::dds_::GoTo_", "command"},
       {"rt/cf1/stop", "cfswarm_msgs::msg::dds_::Stop_", "command"},
+      {"rt/cf1/cmd_vel", "geometry_msgs::msg::dds_::Twist_", "command"},
   };
   // crazyswarm2's services, per drone and for all/: ROS 2 service /cf1/takeoff is the request
   // topic rq/cf1/takeoffRequest and the reply topic rr/cf1/takeoffReply.
