@@ -51,18 +51,13 @@ run options:
   --view-host ADDR      the address it listens on (default 127.0.0.1: this machine only)
   --no-realtime         with --view: run as fast as possible
 
-view options:
-  --world FILE          draw the world of a world file (worlds/*.yaml) or of a scenario file
-  --contacts FILE.csv   show the contact events of 'run --contacts'
-  -o FILE.html          the page to write (default view.html)
-  --rate HZ             frames per second kept in the page, at most (default 30)
-  --quiet               print only errors
-
 run options for DDS (README "DDS interface"; the scenario's dds: section sets their defaults):
   --dds                 serve the run over Cyclone DDS: rt/swarm/state, rt/clock, rt/swarm/cmd and
                         ROS 2 topics per drone (rt/<id>/pose, odom, imu, status, cmd_position,
-                        cmd_full_state, cmd_velocity_world, cmd_motor_speeds, takeoff, land,
-                        go_to, stop); drones without scripted set-points wait for commands
+                        cmd_full_state, cmd_velocity_world, cmd_vel, cmd_motor_speeds, takeoff,
+                        land, go_to, stop, and crazyswarm2's takeoff, land, go_to and
+                        notify_setpoints_stop services); drones without scripted set-points wait
+                        for commands
   --domain N            DDS domain id (default: the scenario's dds.domain, else $ROS_DOMAIN_ID,
                         else 0)
   --dds-rate HZ         rt/swarm/state and rt/clock rate, and the lockstep period (default 100)
@@ -74,6 +69,13 @@ run options for DDS (README "DDS interface"; the scenario's dds: section sets th
                         late drones (default 10)
   --command-timeout S   simulated seconds without a command after which a drone lands or holds
   --on-timeout hold|land  (default hold)
+
+view options:
+  --world FILE          draw the world of a world file (worlds/*.yaml) or of a scenario file
+  --contacts FILE.csv   show the contact events of 'run --contacts'
+  -o FILE.html          the page to write (default view.html)
+  --rate HZ             frames per second kept in the page, at most (default 30)
+  --quiet               print only errors
 
 bench options:
   --vehicles LIST       swarm sizes (default 1,10,100,1000,10000)
