@@ -26,8 +26,8 @@ namespace cfswarm::dds {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kStateDepth = 10;    // ROS's default subscription depth
-constexpr int kCommandDepth = 16;  // commands kept per reader between two tick boundaries
+constexpr int kStateDepth = 10;     // ROS's default subscription depth
+constexpr int kCommandDepth = 16;   // commands kept per reader between two tick boundaries
 constexpr int kAutoMaxDrones = 50;  // "drones: auto" serves per-drone topics up to this many
 
 // The command topics, per drone, and the swarm-wide one.
@@ -256,8 +256,8 @@ std::vector<TopicInfo> SimulatorTopics() {
   for (const auto& srv : kServices) {
     out.push_back({std::string("rq/") + kAllNamespace + "/" + srv.name + "Request",
                    srv.request->m_typename, true});
-    out.push_back({std::string("rr/") + kAllNamespace + "/" + srv.name + "Reply",
-                   srv.reply->m_typename});
+    out.push_back(
+        {std::string("rr/") + kAllNamespace + "/" + srv.name + "Reply", srv.reply->m_typename});
   }
   return out;
 }
@@ -301,9 +301,9 @@ struct DdsBridge::Impl {
 
   std::unordered_map<std::string, int> index_of;
   std::vector<CommandCounters> counters;
-  std::vector<Tick> last_command_tick;          // -1: none yet
+  std::vector<Tick> last_command_tick;           // -1: none yet
   std::vector<std::int64_t> last_command_stamp;  // ns of simulated time; -1: none yet
-  std::vector<std::uint8_t> logged;             // reasons already printed, bit per Rejection
+  std::vector<std::uint8_t> logged;              // reasons already printed, bit per Rejection
   std::vector<std::uint8_t> timed_out;
   std::vector<double> resting_z;
   std::uint32_t unknown_ids = 0;
@@ -311,7 +311,7 @@ struct DdsBridge::Impl {
   std::set<std::string> reported_writers;
 
   // Lockstep.
-  std::vector<int> lockstep;  // members
+  std::vector<int> lockstep;           // members
   std::vector<std::int64_t> answered;  // the period each member answered last
   std::vector<std::uint8_t> late;      // timed out: not waited for until it answers again
 
@@ -394,9 +394,9 @@ void DdsBridge::Impl::AddServices(int vehicle, const std::string& ns) {
   for (int k = 0; k < static_cast<int>(std::size(kServices)); ++k) {
     const ServiceType& srv = kServices[k];
     const std::string base = ns + "/" + srv.name;
-    ReaderSlot& slot =
-        AddReader(vehicle, static_cast<CommandTopic>(static_cast<int>(CommandTopic::kSrvTakeoff) + k),
-                  "rq/" + base + "Request", srv.request);
+    ReaderSlot& slot = AddReader(
+        vehicle, static_cast<CommandTopic>(static_cast<int>(CommandTopic::kSrvTakeoff) + k),
+        "rq/" + base + "Request", srv.request);
     slot.reply = participant.Writer(participant.Topic(srv.reply, "rr/" + base + "Reply"),
                                     Reliability::kReliable, kStateDepth);
   }
@@ -481,7 +481,8 @@ void DdsBridge::Impl::Setup() {
       Reliability::kReliable, 2);
   clock_w = participant.Writer(participant.Topic(&rosgraph_msgs_msg_dds__Clock__desc, kClockTopic),
                                Reliability::kReliable, 1);
-  AddReader(-1, CommandTopic::kSwarm, kSwarmCommandTopic, &cfswarm_msgs_msg_dds__SwarmCommand__desc);
+  AddReader(-1, CommandTopic::kSwarm, kSwarmCommandTopic,
+            &cfswarm_msgs_msg_dds__SwarmCommand__desc);
   {
     // Writers that can never reach a drone (an unknown id, a drone without per-drone topics, a
     // wrong type name, which DDS would silently not match) are reported once.
@@ -617,8 +618,7 @@ void DdsBridge::Impl::TakeFrom(ReaderSlot& slot) {
           Handle(slot.vehicle, Decode(taken.get<crazyflie_interfaces_msg_dds__FullState_>(k)));
           break;
         case CommandTopic::kVelocityWorld:
-          Handle(slot.vehicle,
-                 Decode(taken.get<crazyflie_interfaces_msg_dds__VelocityWorld_>(k)));
+          Handle(slot.vehicle, Decode(taken.get<crazyflie_interfaces_msg_dds__VelocityWorld_>(k)));
           break;
         case CommandTopic::kMotorSpeeds:
           Handle(slot.vehicle, Decode(taken.get<cfswarm_msgs_msg_dds__MotorSpeeds_>(k)));
@@ -745,12 +745,14 @@ void DdsBridge::Impl::Handle(int i, const DroneCommand& c) {
     swarm.SetExternalMotorSpeeds(i, c.omega);
   } else if (ToSetpoint(c, &sp)) {
     ok = swarm.SetExternalSetpoint(i, sp);
-    if (!ok) why = std::string(ToString(v.controller_kind())) + " does not take " + ToString(sp.kind) +
-                   " set-points";
+    if (!ok)
+      why = std::string(ToString(v.controller_kind())) + " does not take " + ToString(sp.kind) +
+            " set-points";
   } else if (ToAction(c, resting_z[i], &action)) {
     ok = swarm.CommandAction(i, action);
-    if (!ok) why = std::string(ToString(v.controller_kind())) + " does not take the " +
-                   ToString(action.produces()) + " set-points of " + ToString(c.kind);
+    if (!ok)
+      why = std::string(ToString(v.controller_kind())) + " does not take the " +
+            ToString(action.produces()) + " set-points of " + ToString(c.kind);
   }
   if (!ok) return Reject(i, Rejection::kUnsupported, c, why);
   ++counters[i].accepted;
@@ -766,7 +768,8 @@ void DdsBridge::Impl::Handle(int i, const DroneCommand& c) {
 void DdsBridge::Impl::CheckTimeouts() {
   if (spec.command_timeout_s <= 0) return;
   const Tick now = swarm.clock().tick;
-  const Tick limit = static_cast<Tick>(std::llround(spec.command_timeout_s * swarm.clock().rate_hz));
+  const Tick limit =
+      static_cast<Tick>(std::llround(spec.command_timeout_s * swarm.clock().rate_hz));
   for (int i = 0; i < swarm.size(); ++i) {
     if (last_command_tick[i] < 0 || timed_out[i] || now - last_command_tick[i] <= limit) continue;
     timed_out[i] = 1;
@@ -897,8 +900,8 @@ void DdsBridge::Impl::PublishDrone(const DroneIo& d, Tick tick, bool pose, bool 
 void DdsBridge::Impl::Publish(Tick tick, bool force_all) {
   if (force_all || tick % state_div == 0) PublishSwarm(tick);
   for (const DroneIo& d : drones) {
-    const bool pose = tick % pose_div == 0, odom = tick % odom_div == 0,
-               imu = tick % imu_div == 0, status = force_all || tick % status_div == 0;
+    const bool pose = tick % pose_div == 0, odom = tick % odom_div == 0, imu = tick % imu_div == 0,
+               status = force_all || tick % status_div == 0;
     if (pose || odom || imu || status) PublishDrone(d, tick, pose, odom, imu, status);
   }
 }
@@ -907,11 +910,10 @@ void DdsBridge::Impl::WaitPeriod(Tick tick) {
   using Clock = std::chrono::steady_clock;
   const std::int64_t now_ns = StampNs(tick);
   // The first period also waits for the external controllers to start and discover us.
-  const double timeout_s = tick == 0 ? std::max(spec.lockstep_timeout_s, 30.0)
-                                     : spec.lockstep_timeout_s;
-  const Clock::time_point deadline =
-      Clock::now() +
-      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  const double timeout_s =
+      tick == 0 ? std::max(spec.lockstep_timeout_s, 30.0) : spec.lockstep_timeout_s;
+  const Clock::time_point deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                        std::chrono::duration<double>(timeout_s));
   Clock::time_point republish = Clock::now() + std::chrono::milliseconds(100);
   for (;;) {
     Drain();
@@ -955,7 +957,8 @@ void DdsBridge::Begin(Swarm& swarm, double duration_s) {
   Impl& m = *impl_;
   m.end_tick = swarm.clock().TickAt(duration_s);
   if (m.quiet) return;
-  std::string served = m.drones.empty() ? "no drone" : std::to_string(m.drones.size()) + " drone(s)";
+  std::string served =
+      m.drones.empty() ? "no drone" : std::to_string(m.drones.size()) + " drone(s)";
   if (!m.drones.empty()) served += " (rt/" + m.drones.front().id + "/pose, ...)";
   std::fprintf(stderr,
                "dds: domain %d: %s at %s Hz, per-drone topics for %s; commands on %s and "

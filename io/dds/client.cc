@@ -143,8 +143,8 @@ bool Client::NextOdom(const std::string& id, std::int64_t after_ns, double timeo
         out->stamp_ns = ToNs(m.header.stamp);
         const auto& p = m.pose.pose;
         out->p_W = {p.position.x, p.position.y, p.position.z};
-        out->q_WB = Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y,
-                                       p.orientation.z);
+        out->q_WB =
+            Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z);
         const auto& t = m.twist.twist;
         out->v_B = {t.linear.x, t.linear.y, t.linear.z};
         out->w_B = {t.angular.x, t.angular.y, t.angular.z};
@@ -167,7 +167,8 @@ std::vector<std::int64_t> Client::TakePoseStamps(const std::string& id) {
 }
 
 bool Client::NextStatus(const std::string& id, double timeout_s, StatusSnapshot* out) {
-  const WaitReader& r = impl_->ReaderFor(&cfswarm_msgs_msg_dds__Status__desc, Name(id, "status"), 4);
+  const WaitReader& r =
+      impl_->ReaderFor(&cfswarm_msgs_msg_dds__Status__desc, Name(id, "status"), 4);
   return impl_->Next<cfswarm_msgs_msg_dds__Status_>(
       r, out->stamp_ns, timeout_s, [&](const cfswarm_msgs_msg_dds__Status_& m) {
         out->stamp_ns = ToNs(m.header.stamp);
@@ -206,10 +207,9 @@ bool Client::SendToDrone(const std::string& id, const DroneCommand& c) {
   };
   switch (c.kind) {
     case Kind::kPosition: {
-      crazyflie_interfaces_msg_dds__Position_ m{header, static_cast<float>(c.p_W.x()),
-                                                static_cast<float>(c.p_W.y()),
-                                                static_cast<float>(c.p_W.z()),
-                                                static_cast<float>(c.yaw_rad * 180.0 / kPi)};
+      crazyflie_interfaces_msg_dds__Position_ m{
+          header, static_cast<float>(c.p_W.x()), static_cast<float>(c.p_W.y()),
+          static_cast<float>(c.p_W.z()), static_cast<float>(c.yaw_rad * 180.0 / kPi)};
       return write(&crazyflie_interfaces_msg_dds__Position__desc, "cmd_position", &m);
     }
     case Kind::kFullState: {
@@ -262,7 +262,8 @@ bool Client::SendToDrone(const std::string& id, const DroneCommand& c) {
 }
 
 bool Client::SendToSwarm(const std::vector<std::pair<std::string, DroneCommand>>& commands) {
-  const dds_entity_t w = impl_->WriterFor(&cfswarm_msgs_msg_dds__SwarmCommand__desc, "rt/swarm/cmd");
+  const dds_entity_t w =
+      impl_->WriterFor(&cfswarm_msgs_msg_dds__SwarmCommand__desc, "rt/swarm/cmd");
   if (w == 0) return false;
   std::vector<std::string> ids;
   ids.reserve(commands.size());

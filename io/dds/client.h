@@ -62,8 +62,7 @@ class Client {
 
   // Waits up to timeout_s (wall) for a swarm state stamped after `after_ns`; false on timeout.
   bool NextSwarmState(std::int64_t after_ns, double timeout_s, SwarmSnapshot* out);
-  bool NextOdom(const std::string& id, std::int64_t after_ns, double timeout_s,
-                OdomSnapshot* out);
+  bool NextOdom(const std::string& id, std::int64_t after_ns, double timeout_s, OdomSnapshot* out);
   // Every rt/<id>/pose stamp received since the last call (the reader keeps up to 1000).
   std::vector<std::int64_t> TakePoseStamps(const std::string& id);
   bool NextStatus(const std::string& id, double timeout_s, StatusSnapshot* out);

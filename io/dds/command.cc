@@ -61,11 +61,10 @@ bool Inside(const Eigen::Vector3d& p, const CommandLimits& l) {
 
 Rejection CheckCommand(const DroneCommand& c, const CommandLimits& l, std::string* why) {
   using Kind = DroneCommand::Kind;
-  const bool finite = c.p_W.allFinite() && c.v_W.allFinite() && c.a_W.allFinite() &&
-                      std::isfinite(c.yaw_rad) && std::isfinite(c.yaw_rate_radps) &&
-                      std::isfinite(c.duration_s) && std::isfinite(c.omega[0]) &&
-                      std::isfinite(c.omega[1]) && std::isfinite(c.omega[2]) &&
-                      std::isfinite(c.omega[3]);
+  const bool finite =
+      c.p_W.allFinite() && c.v_W.allFinite() && c.a_W.allFinite() && std::isfinite(c.yaw_rad) &&
+      std::isfinite(c.yaw_rate_radps) && std::isfinite(c.duration_s) && std::isfinite(c.omega[0]) &&
+      std::isfinite(c.omega[1]) && std::isfinite(c.omega[2]) && std::isfinite(c.omega[3]);
   if (!finite) {
     *why = std::string(ToString(c.kind)) + " command with a NaN or infinite value";
     return Rejection::kNonFinite;
@@ -88,8 +87,7 @@ Rejection CheckCommand(const DroneCommand& c, const CommandLimits& l, std::strin
                   c.p_W.z());
     return Rejection::kOutOfBounds;
   }
-  if ((c.kind == Kind::kFullState || c.kind == Kind::kVelocity) &&
-      c.v_W.norm() > l.max_speed_mps) {
+  if ((c.kind == Kind::kFullState || c.kind == Kind::kVelocity) && c.v_W.norm() > l.max_speed_mps) {
     *why = Format("speed %g m/s is above the limit of %g m/s", c.v_W.norm(), l.max_speed_mps);
     return Rejection::kOutOfBounds;
   }

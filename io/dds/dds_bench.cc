@@ -88,9 +88,10 @@ int RunDdsBench(const std::vector<std::string>& args, const std::string& self_ex
       return std::make_unique<Swarm>(std::move(config), threads);
     };
     const int domain = ResolveDomain(-1);
-    std::printf("bench --dds: %d drones, %d thread(s), %.1f s simulated per case, rt/swarm/state "
-                "at %g Hz, domain %d\n",
-                vehicles, threads, seconds, rate_hz, domain);
+    std::printf(
+        "bench --dds: %d drones, %d thread(s), %.1f s simulated per case, rt/swarm/state "
+        "at %g Hz, domain %d\n",
+        vehicles, threads, seconds, rate_hz, domain);
     std::fflush(stdout);
 
     // Without DDS.
@@ -107,8 +108,8 @@ int RunDdsBench(const std::vector<std::string>& args, const std::string& self_ex
     spec.drones = "none";
     spec.max_command_age_s = 1e3;  // the probe measures latency, not staleness
     auto bridge = std::make_unique<DdsBridge>(*swarm, spec, true);
-    const std::string command = ShellQuote(self_exe) + " dds-bench-client --domain " +
-                                std::to_string(domain);
+    const std::string command =
+        ShellQuote(self_exe) + " dds-bench-client --domain " + std::to_string(domain);
     std::FILE* client = popen(command.c_str(), "r");
     if (!client) throw InputError("cannot start the benchmark client: " + command);
     // Until the client's first probe arrives (it has matched both topics), at most 30 s.
@@ -138,10 +139,10 @@ int RunDdsBench(const std::vector<std::string>& args, const std::string& self_ex
     while (std::fgets(buf, sizeof buf, client)) client_out += buf;
     const int client_status = pclose(client);
     std::printf("  without DDS: real-time factor %.2fx (%.3f s wall)\n", base.rtf, base.wall_s);
-    std::printf("  with DDS:    real-time factor %.2fx (%.3f s wall) = %.2f of the speed without; "
-                "%llu commands applied\n",
-                dds.rtf, dds.wall_s, dds.rtf / base.rtf,
-                static_cast<unsigned long long>(probes_during));
+    std::printf(
+        "  with DDS:    real-time factor %.2fx (%.3f s wall) = %.2f of the speed without; "
+        "%llu commands applied\n",
+        dds.rtf, dds.wall_s, dds.rtf / base.rtf, static_cast<unsigned long long>(probes_during));
     std::printf("  client: %s", client_out.empty() ? "no output\n" : client_out.c_str());
     return client_status == 0 ? 0 : 1;
   } catch (const InputError& e) {

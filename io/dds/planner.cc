@@ -28,8 +28,8 @@ std::vector<std::string> SplitIds(const std::string& text) {
   std::size_t start = 0;
   while (start <= text.size()) {
     const std::size_t comma = text.find(',', start);
-    std::string part = text.substr(start, comma == std::string::npos ? std::string::npos
-                                                                     : comma - start);
+    std::string part =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     if (!part.empty()) out.push_back(part);
     if (comma == std::string::npos) break;
     start = comma + 1;
@@ -177,8 +177,10 @@ int RunPlanner(const std::vector<std::string>& args) {
     std::fprintf(stderr, "planner: waiting for rt/swarm/state on domain %d\n",
                  ResolveDomain(domain));
     if (!client.NextSwarmState(-1, timeout, &s)) {
-      std::fprintf(stderr, "planner: no swarm state within %.0f s: is `cfswarm run --dds` running "
-                   "on this domain (and CYCLONEDDS_URI the same)?\n", timeout);
+      std::fprintf(stderr,
+                   "planner: no swarm state within %.0f s: is `cfswarm run --dds` running "
+                   "on this domain (and CYCLONEDDS_URI the same)?\n",
+                   timeout);
       return 1;
     }
     const int n = static_cast<int>(s.drones.size());
@@ -287,10 +289,11 @@ int RunPlanner(const std::vector<std::string>& args) {
           }
         }))
       return lost();
-    std::printf("circle: radius %.2f m, %.1f s move, %.1f s hold: error mean %.2f cm, max %.2f cm "
-                "(%s); closest pair %.2f m\n",
-                radius, t_move, t_hold, 100 * sum / std::max(1, samples), 100 * worst,
-                worst_id.c_str(), min_separation);
+    std::printf(
+        "circle: radius %.2f m, %.1f s move, %.1f s hold: error mean %.2f cm, max %.2f cm "
+        "(%s); closest pair %.2f m\n",
+        radius, t_move, t_hold, 100 * sum / std::max(1, samples), 100 * worst, worst_id.c_str(),
+        min_separation);
 
     // 3. Land.
     send_all([&](int) {
@@ -407,9 +410,9 @@ int RunMotorController(const std::vector<std::string>& args) {
       Rd.col(2) = b3;
       const Eigen::Matrix3d E = 0.5 * (Rd.transpose() * R - R.transpose() * Rd);
       const Eigen::Vector3d e_R(E(2, 1), E(0, 2), E(1, 0));
-      const Eigen::Vector3d tau = (-w_att * w_att * e_R - 2 * z_att * w_att * o.w_B)
-                                      .cwiseProduct(J) +
-                                  o.w_B.cross(J.cwiseProduct(o.w_B));
+      const Eigen::Vector3d tau =
+          (-w_att * w_att * e_R - 2 * z_att * w_att * o.w_B).cwiseProduct(J) +
+          o.w_B.cross(J.cwiseProduct(o.w_B));
       const double thrust = F.dot(R.col(2));
       const AllocationResult cmd = allocator.Allocate(std::max(0.0, thrust), tau);
       DroneCommand c;
@@ -417,8 +420,7 @@ int RunMotorController(const std::vector<std::string>& args) {
       c.stamp_ns = o.stamp_ns;
       c.omega = cmd.omega;
       if (!client.SendToDrone(id, c)) {
-        std::fprintf(stderr, "motor-controller: nobody reads rt/%s/cmd_motor_speeds\n",
-                     id.c_str());
+        std::fprintf(stderr, "motor-controller: nobody reads rt/%s/cmd_motor_speeds\n", id.c_str());
         return 1;
       }
       ++steps;
@@ -438,10 +440,10 @@ int RunMotorController(const std::vector<std::string>& args) {
       }
       if (!next) break;  // the simulator stopped
     }
-    std::printf("motor-controller: %s: %d command(s) over %.2f s; hover error after 4 s: mean "
-                "%.2f cm, max %.2f cm\n",
-                id.c_str(), steps, Seconds(last - t0), err_n ? 100 * err_sum / err_n : 0.0,
-                100 * err_max);
+    std::printf(
+        "motor-controller: %s: %d command(s) over %.2f s; hover error after 4 s: mean "
+        "%.2f cm, max %.2f cm\n",
+        id.c_str(), steps, Seconds(last - t0), err_n ? 100 * err_sum / err_n : 0.0, 100 * err_max);
     return 0;
   } catch (const DdsError& e) {
     std::fprintf(stderr, "motor-controller: %s\n", e.what());

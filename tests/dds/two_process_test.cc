@@ -56,12 +56,13 @@ double LastZ(const std::string& csv) {
   return kNan;
 }
 
-TEST_CASE("dds: a client gets every drone's pose at its rate, moves the right drone, and may crash") {
+TEST_CASE(
+    "dds: a client gets every drone's pose at its rate, moves the right drone, and may crash") {
   UseDomain(41);
   const auto dir = ScratchDir("rate");
-  WriteFile(dir / "s.yaml", Scenario(Drone("cf1", 0, "pid") + Drone("cf2", 0.5, "pid") +
-                                         Drone("cf3", 1.0, "pid"),
-                                     9, "dds: {pose_rate: 100}\n"));
+  WriteFile(dir / "s.yaml",
+            Scenario(Drone("cf1", 0, "pid") + Drone("cf2", 0.5, "pid") + Drone("cf3", 1.0, "pid"),
+                     9, "dds: {pose_rate: 100}\n"));
   Child sim({"run", (dir / "s.yaml").string(), "--dds", "--realtime"}, dir / "sim.out");
   std::vector<std::vector<std::int64_t>> stamps(3);
   const std::vector<std::string> ids = {"cf1", "cf2", "cf3"};
@@ -118,10 +119,11 @@ TEST_CASE("dds: malformed commands are rejected, counted per drone, and never fl
   UseDomain(42);
   const auto dir = ScratchDir("bad");
   // cf1 takes off by its script; cf2 (crazys, position set-points only) waits on the ground.
-  WriteFile(dir / "s.yaml",
-            Scenario(Drone("cf1", 0, "pid", "[{t: 0.5, action: takeoff, height: 1.0, duration: 2}]") +
-                         Drone("cf2", 0.5, "crazys"),
-                     6, "dds: {max_command_age: 2}\n"));
+  WriteFile(
+      dir / "s.yaml",
+      Scenario(Drone("cf1", 0, "pid", "[{t: 0.5, action: takeoff, height: 1.0, duration: 2}]") +
+                   Drone("cf2", 0.5, "crazys"),
+               6, "dds: {max_command_age: 2}\n"));
   Child plain({"run", (dir / "s.yaml").string(), "--log", (dir / "plain.csv").string(), "--quiet"},
               dir / "plain.out");
   REQUIRE(plain.Wait(60) == 0);
@@ -214,8 +216,8 @@ TEST_CASE("dds: malformed commands are rejected, counted per drone, and never fl
 TEST_CASE("dds: a drone that hears nothing for command_timeout lands") {
   UseDomain(47);
   const auto dir = ScratchDir("timeout");
-  WriteFile(dir / "s.yaml", Scenario(Drone("cf1", 0, "pid"), 11,
-                                     "dds: {command_timeout: 2, on_timeout: land}\n"));
+  WriteFile(dir / "s.yaml",
+            Scenario(Drone("cf1", 0, "pid"), 11, "dds: {command_timeout: 2, on_timeout: land}\n"));
   Child sim({"run", (dir / "s.yaml").string(), "--dds", "--realtime"}, dir / "sim.out");
   Client client;
   SwarmSnapshot s;
@@ -241,8 +243,8 @@ TEST_CASE("dds: a drone that hears nothing for command_timeout lands") {
 TEST_CASE("dds: crazyswarm2's takeoff and go_to services over ROS 2 request and reply topics") {
   UseDomain(48);
   const auto dir = ScratchDir("services");
-  WriteFile(dir / "s.yaml", Scenario(Drone("cf1", 0, "mellinger") + Drone("cf2", 0.5, "mellinger"),
-                                     12, ""));
+  WriteFile(dir / "s.yaml",
+            Scenario(Drone("cf1", 0, "mellinger") + Drone("cf2", 0.5, "mellinger"), 12, ""));
   Child sim({"run", (dir / "s.yaml").string(), "--dds", "--realtime"}, dir / "sim.out");
   // A raw ROS 2-style service client: request header {client guid, sequence number}, then the
   // request; the reply must echo the header.
@@ -282,7 +284,8 @@ TEST_CASE("dds: crazyswarm2's takeoff and go_to services over ROS 2 request and 
     Taken taken(takeoff_reply);
     for (int j = 0; j < taken.size(); ++j) {
       const auto& r = taken.get<crazyflie_interfaces_srv_dds__Takeoff_Response_>(j);
-      replied = replied || (taken.valid(j) && r.client_guid == 0x1234abcd && r.sequence_number == 7);
+      replied =
+          replied || (taken.valid(j) && r.client_guid == 0x1234abcd && r.sequence_number == 7);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -327,7 +330,8 @@ TEST_CASE("dds: lockstep with an external motor-speed controller gives identical
     const auto log = dir / ("run" + std::to_string(k) + ".csv");
     Child sim({"run", scenario, "--dds", "--lockstep", "--duration", "4", "--log", log.string()},
               dir / ("sim" + std::to_string(k) + ".out"));
-    Child controller({"motor-controller", "--id", "cf1"}, dir / ("ctl" + std::to_string(k) + ".out"));
+    Child controller({"motor-controller", "--id", "cf1"},
+                     dir / ("ctl" + std::to_string(k) + ".out"));
     REQUIRE_MESSAGE(sim.Wait(120) == 0, sim.output());
     REQUIRE_MESSAGE(controller.Wait(30) == 0, controller.output());
     CHECK(sim.output().find("2000 command(s) accepted, 0 rejected") != std::string::npos);
@@ -342,9 +346,9 @@ TEST_CASE("dds: lockstep reports a controller that stops, and runs on without it
   UseDomain(44);
   const auto dir = ScratchDir("late");
   const std::string scenario = std::string(CFSWARM_SOURCE_DIR) + "/scenarios/dds_motor_hover.yaml";
-  Child sim({"run", scenario, "--dds", "--lockstep", "--lockstep-timeout", "0.5", "--duration",
-             "3"},
-            dir / "sim.out");
+  Child sim(
+      {"run", scenario, "--dds", "--lockstep", "--lockstep-timeout", "0.5", "--duration", "3"},
+      dir / "sim.out");
   Child controller({"motor-controller", "--id", "cf1", "--duration", "1"}, dir / "ctl.out");
   REQUIRE_MESSAGE(controller.Wait(60) == 0, controller.output());
   REQUIRE_MESSAGE(sim.Wait(60) == 0, sim.output());

@@ -88,9 +88,9 @@ std::string Normalize(const std::string& decl) {
 // inside a struct.
 std::map<std::string, std::vector<std::string>> IdlStructs() {
   std::map<std::string, std::vector<std::string>> out;
-  for (const char* file : {"builtin_interfaces", "std_msgs", "geometry_msgs", "nav_msgs",
-                           "sensor_msgs", "rosgraph_msgs", "crazyflie_interfaces",
-                           "cfswarm_msgs"}) {
+  for (const char* file :
+       {"builtin_interfaces", "std_msgs", "geometry_msgs", "nav_msgs", "sensor_msgs",
+        "rosgraph_msgs", "crazyflie_interfaces", "cfswarm_msgs"}) {
     std::ifstream in(std::string(CFSWARM_SOURCE_DIR) + "/io/dds/idl/" + file + ".idl");
     std::string text, line;
     while (std::getline(in, line)) text += line.substr(0, line.find("//")) + "\n";
@@ -152,9 +152,9 @@ TEST_CASE("dds: IDL field order matches the ROS 2 message definitions") {
         std::vector<std::string>{"Header_ header", "uint8 group_mask", "float height",
                                  "Duration_ duration"});
   CHECK(idl.at("crazyflie_interfaces/GoTo_Request") ==
-        std::vector<std::string>{"uint64 client_guid", "int64 sequence_number",
-                                 "uint8 group_mask", "boolean relative", "Point_ goal",
-                                 "float yaw", "Duration_ duration"});
+        std::vector<std::string>{"uint64 client_guid", "int64 sequence_number", "uint8 group_mask",
+                                 "boolean relative", "Point_ goal", "float yaw",
+                                 "Duration_ duration"});
   CHECK(idl.at("crazyflie_interfaces/Takeoff_Response") ==
         std::vector<std::string>{"uint64 client_guid", "int64 sequence_number",
                                  "uint8 structure_needs_at_least_one_member"});
