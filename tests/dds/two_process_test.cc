@@ -115,6 +115,51 @@ TEST_CASE(
   CHECK(sim.Wait(30) == 0);
 }
 
+TEST_CASE("dds: position, full-state and velocity set-points fly as sent, in their units") {
+  UseDomain(49);
+  const auto dir = ScratchDir("setpoints");
+  WriteFile(dir / "s.yaml", Scenario(Drone("cf1", 0, "mellinger"), 12, ""));
+  Child sim({"run", (dir / "s.yaml").string(), "--dds", "--realtime"}, dir / "sim.out");
+  Client client;
+  SwarmSnapshot s;
+  REQUIRE_MESSAGE(client.NextSwarmState(-1, 30, &s), sim.output());
+  auto yaw = [](const DroneSnapshot& d) {
+    const Eigen::Quaterniond& q = d.q_WB;
+    return std::atan2(2 * (q.w() * q.z() + q.x() * q.y()), 1 - 2 * (q.y() * q.y() + q.z() * q.z()));
+  };
+  // cmd_position: yaw goes out in degrees (crazyswarm2), the drone turns to +90 degrees.
+  DroneCommand c;
+  c.kind = DroneCommand::Kind::kPosition;
+  c.p_W = {0, 0, 0.7};
+  c.yaw_rad = M_PI / 2;
+  c.stamp_ns = s.stamp_ns;
+  REQUIRE(client.SendToDrone("cf1", c));
+  REQUIRE(client.NextSwarmState(s.stamp_ns + 3'500'000'000, 10, &s));
+  CHECK((s.drones[0].p_W - c.p_W).norm() < 0.03);
+  CHECK(yaw(s.drones[0]) == doctest::Approx(M_PI / 2).epsilon(0.02));
+  // cmd_full_state: a position and yaw 0 (from the quaternion).
+  c = {};
+  c.kind = DroneCommand::Kind::kFullState;
+  c.p_W = {0.3, -0.2, 0.9};
+  c.stamp_ns = s.stamp_ns;
+  REQUIRE(client.SendToDrone("cf1", c));
+  REQUIRE(client.NextSwarmState(s.stamp_ns + 3'500'000'000, 10, &s));
+  CHECK((s.drones[0].p_W - c.p_W).norm() < 0.03);
+  CHECK(std::abs(yaw(s.drones[0])) < 0.03);
+  // cmd_velocity_world: 0.2 m/s along y, yaw rate 20 degrees/s on the wire.
+  c = {};
+  c.kind = DroneCommand::Kind::kVelocity;
+  c.v_W = {0, 0.2, 0};
+  c.yaw_rate_radps = 20 * M_PI / 180;
+  c.stamp_ns = s.stamp_ns;
+  REQUIRE(client.SendToDrone("cf1", c));
+  REQUIRE(client.NextSwarmState(s.stamp_ns + 2'000'000'000, 10, &s));
+  CHECK(s.drones[0].v_W.y() == doctest::Approx(0.2).epsilon(0.1));
+  CHECK(s.drones[0].w_B.z() == doctest::Approx(20 * M_PI / 180).epsilon(0.1));
+  CHECK(s.drones[0].commands_rejected == 0);
+  REQUIRE(sim.Wait(30) == 0);
+}
+
 TEST_CASE("dds: malformed commands are rejected, counted per drone, and never flown") {
   UseDomain(42);
   const auto dir = ScratchDir("bad");
