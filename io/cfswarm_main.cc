@@ -11,6 +11,7 @@
 #include "io/dds/programs.h"
 #include "io/map_tool.h"
 #include "io/runner.h"
+#include "io/text.h"
 #include "io/view/live_hook.h"
 #include "io/view/replay_page.h"
 
@@ -116,20 +117,6 @@ long ParseInt(const std::string& flag, const std::string& text, long lo) {
   return v;
 }
 
-std::vector<std::string> Split(const std::string& text) {
-  std::vector<std::string> parts;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t comma = text.find(',', start);
-    const std::string part =
-        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    if (!part.empty()) parts.push_back(part);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return parts;
-}
-
 // Walks "--flag value" pairs.
 class Args {
  public:
@@ -173,7 +160,7 @@ int Run(int argc, char** argv) {
     } else if (flag == "--log-rate") {
       options.log_rate_hz = ParseDouble(flag, args.Value(flag), 1e-9);
     } else if (flag == "--log-vehicles") {
-      options.log_vehicles = Split(args.Value(flag));
+      options.log_vehicles = cfswarm::SplitList(args.Value(flag));
     } else if (flag == "--contacts") {
       options.contacts_path = args.Value(flag);
     } else if (flag == "--plot") {
@@ -203,7 +190,7 @@ int Run(int argc, char** argv) {
     } else if (flag == "--lockstep") {
       dds.lockstep = true;
     } else if (flag == "--lockstep-drones") {
-      dds.lockstep_drones = Split(args.Value(flag));
+      dds.lockstep_drones = cfswarm::SplitList(args.Value(flag));
     } else if (flag == "--lockstep-timeout") {
       dds.lockstep_timeout_s = ParseDouble(flag, args.Value(flag), 1e-3);
     } else if (flag == "--command-timeout") {
@@ -222,8 +209,8 @@ int Run(int argc, char** argv) {
   }
   if (options.scenario.empty()) Usage("'run' needs a scenario file");
   const bool dds_options = dds.domain || dds.rate_hz || dds.drones || dds.lockstep ||
-                           dds.lockstep_drones || dds.lockstep_timeout_s ||
-                           dds.command_timeout_s || dds.land_on_timeout;
+                           dds.lockstep_drones || dds.lockstep_timeout_s || dds.command_timeout_s ||
+                           dds.land_on_timeout;
   if (dds_options && !serve_dds) Usage("DDS options need --dds");
   if (serve_dds) options.hooks.push_back(cfswarm::dds::MakeDdsHook(dds, options.quiet));
   // A live view is watched at the wall clock's pace unless asked otherwise.
@@ -282,7 +269,8 @@ int Bench(int argc, char** argv) {
   std::string flag;
   auto int_list = [&](const std::string& f, const std::string& text) {
     std::vector<int> out;
-    for (const auto& part : Split(text)) out.push_back(static_cast<int>(ParseInt(f, part, 1)));
+    for (const auto& part : cfswarm::SplitList(text))
+      out.push_back(static_cast<int>(ParseInt(f, part, 1)));
     if (out.empty()) Usage(f + " needs a comma-separated list");
     return out;
   };
@@ -300,7 +288,7 @@ int Bench(int argc, char** argv) {
       options.scenario = args.Value(flag);
     } else if (flag == "--voxels") {
       options.voxels.clear();
-      for (const auto& part : Split(args.Value(flag))) {
+      for (const auto& part : cfswarm::SplitList(args.Value(flag))) {
         options.voxels.push_back(static_cast<int>(ParseInt(flag, part, 0)));
       }
       if (options.voxels.empty()) Usage(flag + " needs a comma-separated list");

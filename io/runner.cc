@@ -16,6 +16,7 @@
 #include "io/param_files.h"
 #include "io/run_hook.h"
 #include "io/scenario.h"
+#include "io/text.h"
 
 namespace cfswarm {
 namespace {
@@ -25,12 +26,6 @@ using SteadyClock = std::chrono::steady_clock;
 // Ctrl-C (or SIGTERM) ends a run cleanly at the next tick boundary: the log is complete.
 volatile std::sig_atomic_t g_interrupted = 0;
 extern "C" void OnInterrupt(int) { g_interrupted = 1; }
-
-std::string ShellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
 
 void PrintSummary(const Swarm& swarm, double wall_s) {
   const double sim_s = swarm.clock().seconds();

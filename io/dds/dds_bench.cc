@@ -17,6 +17,7 @@
 #include "io/input_error.h"
 #include "io/param_files.h"
 #include "io/scenario.h"
+#include "io/text.h"
 
 namespace cfswarm::dds {
 
@@ -38,12 +39,6 @@ double Arg(const std::vector<std::string>& args, const std::string& flag, double
     }
   }
   return fallback;
-}
-
-std::string ShellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
 }
 
 struct Measured {

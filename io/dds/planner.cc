@@ -15,6 +15,7 @@
 #include "io/dds/programs.h"
 #include "io/input_error.h"
 #include "io/param_files.h"
+#include "io/text.h"
 #include "vehicles/allocation.h"
 
 namespace cfswarm::dds {
@@ -22,20 +23,6 @@ namespace cfswarm::dds {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-std::vector<std::string> SplitIds(const std::string& text) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t comma = text.find(',', start);
-    std::string part =
-        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    if (!part.empty()) out.push_back(part);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
 
 // "--flag value" options of a client program; unknown flags and bad numbers are errors.
 class Options {
@@ -142,7 +129,7 @@ RunOptions::HookFactory MakeDdsHook(DdsOverrides o, bool quiet) {
         spec.drones = *o.drones;
       } else {
         spec.drones = "list";
-        spec.drone_ids = SplitIds(*o.drones);
+        spec.drone_ids = SplitList(*o.drones);
       }
     }
     if (o.lockstep) spec.lockstep = *o.lockstep;
