@@ -12,6 +12,7 @@
 
 #include "io/dds/bridge.h"
 #include "io/dds/client.h"
+#include "io/dds/options.h"
 #include "io/dds/participant.h"
 #include "io/dds/programs.h"
 #include "io/input_error.h"
@@ -24,22 +25,6 @@ namespace cfswarm::dds {
 namespace {
 
 using SteadyClock = std::chrono::steady_clock;
-
-double Arg(const std::vector<std::string>& args, const std::string& flag, double fallback) {
-  for (std::size_t i = 0; i + 1 < args.size(); ++i) {
-    if (args[i] == flag) {
-      char* end = nullptr;
-      const double v = std::strtod(args[i + 1].c_str(), &end);
-      if (*end != '\0' || !(v > 0)) {
-        std::fprintf(stderr, "cfswarm bench: %s expects a positive number, got '%s'\n",
-                     flag.c_str(), args[i + 1].c_str());
-        std::exit(2);
-      }
-      return v;
-    }
-  }
-  return fallback;
-}
 
 struct Measured {
   double rtf = 0;
@@ -62,15 +47,28 @@ Measured Step(Swarm& swarm, RunHook* hook, Tick ticks) {
 
 }  // namespace
 
+constexpr const char* kBenchHelp =
+    R"(cfswarm bench --dds - one swarm without and with the DDS bridge, and the command-to-state
+latency that a client process on loopback sees (README "Performance").
+
+Usage: cfswarm bench --dds [options]
+  --vehicles N      swarm size (default 1000)
+  --threads N       threads (default 2)
+  --seconds S       simulated seconds per case (default 5)
+  --rate HZ         rt/swarm/state rate (default 100)
+  --scenario FILE   the scenario whose first swarm is replicated (default scenarios/swarm_1000.yaml)
+)";
+
 int RunDdsBench(const std::vector<std::string>& args, const std::string& self_exe) {
-  const int vehicles = static_cast<int>(Arg(args, "--vehicles", 1000));
-  const int threads = static_cast<int>(Arg(args, "--threads", 2));
-  const double seconds = Arg(args, "--seconds", 5);
-  const double rate_hz = Arg(args, "--rate", 100);
-  std::string scenario_path =
-      (std::filesystem::path(DataDir()) / "scenarios" / "swarm_1000.yaml").string();
-  for (std::size_t i = 0; i + 1 < args.size(); ++i)
-    if (args[i] == "--scenario") scenario_path = args[i + 1];
+  Options opt(args, "bench --dds", kBenchHelp);
+  if (opt.help()) return 0;
+  const int vehicles = static_cast<int>(opt.Number("vehicles", 1000, 1, 1e6));
+  const int threads = static_cast<int>(opt.Number("threads", 2, 1, 256));
+  const double seconds = opt.Number("seconds", 5, 1e-3, 1e6);
+  const double rate_hz = opt.Number("rate", 100, 1e-3, 1e6);
+  const std::string scenario_path = opt.String(
+      "scenario", (std::filesystem::path(DataDir()) / "scenarios" / "swarm_1000.yaml").string());
+  opt.CheckAllUsed();
   try {
     const Scenario scenario = LoadScenario(scenario_path);
     if (scenario.groups.empty()) throw InputError(scenario_path + ": the benchmark needs a swarm");
@@ -150,7 +148,11 @@ int RunDdsBench(const std::vector<std::string>& args, const std::string& self_ex
 }
 
 int RunDdsBenchClient(const std::vector<std::string>& args) {
-  const int domain = static_cast<int>(Arg(args, "--domain", -1));
+  Options opt(args, "dds-bench-client",
+              "cfswarm dds-bench-client --domain N (started by bench --dds)\n");
+  if (opt.help()) return 0;
+  const int domain = static_cast<int>(opt.Number("domain", -1, -1, 232));
+  opt.CheckAllUsed();
   try {
     Client client(domain);
     SwarmSnapshot s;
