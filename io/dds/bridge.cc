@@ -290,7 +290,6 @@ struct DdsBridge::Impl {
   struct DroneIo {
     int vehicle = 0;
     dds_entity_t pose = 0, odom = 0, imu = 0, status = 0;
-    std::string id;
   };
   std::vector<DroneIo> drones;  // vehicles with per-drone topics
   dds_entity_t swarm_state_w = 0, clock_w = 0;
@@ -315,8 +314,8 @@ struct DdsBridge::Impl {
   std::vector<std::int64_t> answered;  // the period each member answered last
   std::vector<std::uint8_t> late;      // timed out: not waited for until it answers again
 
-  // The swarm-wide state sample, allocated once.
-  std::vector<std::string> ids;
+  // The swarm-wide state sample, allocated once; its ids point at the vehicles' own (they never
+  // change or move).
   std::vector<cfswarm_msgs_msg_dds__DroneState_> drone_states;
   std::string world_frame = "world";
   // Declared last, so deleted first: its readers' listeners point at `slots` and `wake`.
@@ -458,10 +457,10 @@ void DdsBridge::Impl::Setup() {
   for (int i : served) {
     DroneIo d;
     d.vehicle = i;
-    d.id = swarm.vehicle(i).id();
+    const std::string& id = swarm.vehicle(i).id();
     auto writer = [&](int k) {
       return participant.Writer(
-          participant.Topic(kStateTopics[k].type, TopicName(d.id, kStateTopics[k].suffix)),
+          participant.Topic(kStateTopics[k].type, TopicName(id, kStateTopics[k].suffix)),
           Reliability::kReliable, kStateDepth);
     };
     d.pose = writer(0);
@@ -470,10 +469,10 @@ void DdsBridge::Impl::Setup() {
     d.status = writer(3);
     drones.push_back(d);
     for (int k = 0; k < static_cast<int>(std::size(kCommandTopics)); ++k) {
-      AddReader(i, static_cast<CommandTopic>(k), TopicName(d.id, kCommandTopics[k].suffix),
+      AddReader(i, static_cast<CommandTopic>(k), TopicName(id, kCommandTopics[k].suffix),
                 kCommandTopics[k].type);
     }
-    AddServices(i, d.id);
+    AddServices(i, id);
   }
   AddServices(-1, kAllNamespace);
   swarm_state_w = participant.Writer(
@@ -497,12 +496,10 @@ void DdsBridge::Impl::Setup() {
     dds_delete_listener(listener);
   }
 
-  ids.resize(n);
   drone_states.resize(n);
   for (int i = 0; i < n; ++i) {
-    ids[i] = swarm.vehicle(i).id();
     drone_states[i] = {};
-    drone_states[i].id = ids[i].data();
+    drone_states[i].id = const_cast<char*>(swarm.vehicle(i).id().c_str());
   }
 
   if (spec.lockstep) {
@@ -824,7 +821,7 @@ void DdsBridge::Impl::PublishDrone(const DroneIo& d, Tick tick, bool pose, bool 
   const Vehicle& v = swarm.vehicle(d.vehicle);
   const auto stamp = FromNs(StampNs(tick));
   char* frame = world_frame.data();
-  char* child = const_cast<char*>(d.id.c_str());
+  char* child = const_cast<char*>(v.id().c_str());
   const geometry_msgs_msg_dds__Pose_ body_pose{{s.p_W.x(), s.p_W.y(), s.p_W.z()},
                                                {s.q_WB.x(), s.q_WB.y(), s.q_WB.z(), s.q_WB.w()}};
   if (pose) {
@@ -899,11 +896,11 @@ void DdsBridge::Impl::PublishDrone(const DroneIo& d, Tick tick, bool pose, bool 
 
 void DdsBridge::Impl::Publish(Tick tick, bool force_all) {
   if (force_all || tick % state_div == 0) PublishSwarm(tick);
-  for (const DroneIo& d : drones) {
-    const bool pose = tick % pose_div == 0, odom = tick % odom_div == 0, imu = tick % imu_div == 0,
-               status = force_all || tick % status_div == 0;
-    if (pose || odom || imu || status) PublishDrone(d, tick, pose, odom, imu, status);
-  }
+  // The same topics are due for every drone: most ticks, none.
+  const bool pose = tick % pose_div == 0, odom = tick % odom_div == 0, imu = tick % imu_div == 0,
+             status = force_all || tick % status_div == 0;
+  if (!(pose || odom || imu || status)) return;
+  for (const DroneIo& d : drones) PublishDrone(d, tick, pose, odom, imu, status);
 }
 
 void DdsBridge::Impl::WaitPeriod(Tick tick) {
@@ -959,7 +956,8 @@ void DdsBridge::Begin(Swarm& swarm, double duration_s) {
   if (m.quiet) return;
   std::string served =
       m.drones.empty() ? "no drone" : std::to_string(m.drones.size()) + " drone(s)";
-  if (!m.drones.empty()) served += " (rt/" + m.drones.front().id + "/pose, ...)";
+  if (!m.drones.empty())
+    served += " (rt/" + m.swarm.vehicle(m.drones.front().vehicle).id() + "/pose, ...)";
   std::fprintf(stderr,
                "dds: domain %d: %s at %s Hz, per-drone topics for %s; commands on %s and "
                "rt/<id>/cmd_*%s\n",
@@ -975,7 +973,7 @@ void DdsBridge::BetweenTicks(Swarm& swarm) {
   Impl& m = *impl_;
   const Tick tick = swarm.clock().tick;
   m.Drain();
-  m.CheckTimeouts();
+  if (tick % m.state_div == 0) m.CheckTimeouts();  // a sweep over every drone: once per period
   m.Publish(tick, false);
   if (m.spec.lockstep && tick % m.state_div == 0 && tick < m.end_tick) m.WaitPeriod(tick);
 }
