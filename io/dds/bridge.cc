@@ -177,17 +177,17 @@ DroneCommand Decode(const cfswarm_msgs_msg_dds__Stop_& m) {
 DroneCommand Decode(const geometry_msgs_msg_dds__Twist_& m) {
   DroneCommand c;
   c.kind = DroneCommand::Kind::kVelocity;
-  c.stamp_ns = -1;
+  c.stamp_ns = DroneCommand::kUnstamped;
   c.v_W = Vec(m.linear);
   c.yaw_rate_radps = m.angular.z;
   return c;
 }
 
-// Service requests carry no stamp: they act now (stamp -1: not an answer to a lockstep period).
+// Service requests carry no stamp: they act now (kUnstamped).
 DroneCommand Decode(const crazyflie_interfaces_srv_dds__Takeoff_Request_& m) {
   DroneCommand c;
   c.kind = DroneCommand::Kind::kTakeoff;
-  c.stamp_ns = -1;
+  c.stamp_ns = DroneCommand::kUnstamped;
   c.p_W.z() = m.height;
   c.duration_s = ToSeconds(m.duration);
   return c;
@@ -195,7 +195,7 @@ DroneCommand Decode(const crazyflie_interfaces_srv_dds__Takeoff_Request_& m) {
 DroneCommand Decode(const crazyflie_interfaces_srv_dds__Land_Request_& m) {
   DroneCommand c;
   c.kind = DroneCommand::Kind::kLand;
-  c.stamp_ns = -1;
+  c.stamp_ns = DroneCommand::kUnstamped;
   c.p_W.z() = m.height;
   c.duration_s = ToSeconds(m.duration);
   return c;
@@ -203,7 +203,7 @@ DroneCommand Decode(const crazyflie_interfaces_srv_dds__Land_Request_& m) {
 DroneCommand Decode(const crazyflie_interfaces_srv_dds__GoTo_Request_& m) {
   DroneCommand c;
   c.kind = DroneCommand::Kind::kGoTo;
-  c.stamp_ns = -1;
+  c.stamp_ns = DroneCommand::kUnstamped;
   c.relative = m.relative;
   c.p_W = Vec(m.goal);
   c.yaw_rad = m.yaw;
@@ -214,7 +214,7 @@ DroneCommand Decode(const crazyflie_interfaces_srv_dds__GoTo_Request_& m) {
 DroneCommand Decode(const crazyflie_interfaces_srv_dds__NotifySetpointsStop_Request_&) {
   DroneCommand c;
   c.kind = DroneCommand::Kind::kGoTo;
-  c.stamp_ns = -1;
+  c.stamp_ns = DroneCommand::kUnstamped;
   c.relative = true;
   return c;
 }
@@ -695,7 +695,7 @@ void DdsBridge::Impl::Handle(int i, const DroneCommand& c) {
   const std::int64_t period_ns = StampNs(state_div);
   char buf[200];
   // The stamp: the simulated time the command answers.
-  if (c.stamp_ns < 0) {
+  if (c.stamp_ns == DroneCommand::kUnstamped) {
     // A service request: acts now, answers no lockstep period.
   } else if (spec.lockstep) {
     if (c.stamp_ns != now_ns) {

@@ -24,7 +24,11 @@ struct DroneCommand {
     kStop = 8,
   };
   Kind kind = Kind::kPosition;
-  std::int64_t stamp_ns = 0;  // the simulated time the command answers; 0: now (free-running)
+  // The simulated time the command answers; 0: now (free-running). kUnstamped: a message without
+  // a header (a service request, a Twist): it acts now, skips the stamp checks and never answers a
+  // lockstep period.
+  static constexpr std::int64_t kUnstamped = -1;
+  std::int64_t stamp_ns = 0;
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  // position, go-to goal; take-off/land: z
   Eigen::Vector3d v_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d a_W = Eigen::Vector3d::Zero();
