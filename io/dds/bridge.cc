@@ -173,7 +173,8 @@ DroneCommand Decode(const cfswarm_msgs_msg_dds__Stop_& m) {
   return c;
 }
 // ROS's usual cmd_vel (geometry_msgs/Twist, as teleop tools send it): here the world velocity and
-// the yaw rate (angular.z, rad/s). A Twist has no header: it acts now (stamp -1, as a service).
+// the yaw rate (angular.z, rad/s). A Twist has no header: it acts now (kUnstamped, like a service
+// request).
 DroneCommand Decode(const geometry_msgs_msg_dds__Twist_& m) {
   DroneCommand c;
   c.kind = DroneCommand::Kind::kVelocity;
