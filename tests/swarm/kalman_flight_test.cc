@@ -8,6 +8,7 @@
 #include "io/param_files.h"
 #include "swarm/swarm.h"
 #include "tests/swarm/test_util.h"
+#include "vehicles/estimators/kalman_estimator.h"
 #include "vehicles/estimators/kalman_onboard.h"
 
 namespace cfswarm {
@@ -65,6 +66,57 @@ TEST_CASE("kalman + motion capture, mellinger: hover within 1 cm of the set-poin
   // 100 Hz positions with sub-millimetre noise and 10 ms latency: millimetres.
   CHECK(h.max_error_m < 0.005);
   CHECK(h.inside_3_sigma >= 0.99);
+}
+
+// RMS of |truth - set-point| over the 18.25 s of the figure-eight that starts at t0 (s).
+double FigureEightRms(const Scenario& scenario, double t0) {
+  Swarm swarm(scenario.swarm, 1);
+  double sum = 0;
+  int samples = 0;
+  while (swarm.clock().seconds() < scenario.duration_s) {
+    swarm.Step();
+    REQUIRE(swarm.healthy());
+    const double t = swarm.clock().seconds();
+    if (t < t0 || t >= t0 + 18.25) continue;
+    sum += (swarm.state(0).p_W - swarm.vehicle(0).setpoint().p_W).squaredNorm();
+    ++samples;
+  }
+  REQUIRE(samples > 0);
+  return std::sqrt(sum / samples);
+}
+
+TEST_CASE(
+    "kalman + motion capture, mellinger: the figure-eight within 1.5x the ideal state's RMS") {
+  // The same figure-eight on the ideal state (it starts 2 s earlier there).
+  const double ideal = FigureEightRms(test::Load("figure8_mellinger.yaml"), 5.0);
+  const Scenario shipped = test::Load("figure8_kalman_mocap.yaml");
+  const VehicleSpec& v = shipped.swarm.vehicles[0];
+  REQUIRE(std::string(v.estimator.name()) == "kalman");
+  REQUIRE(v.params.aero.full_drag);
+
+  // The scenario's dragB_x/y is the profile's drag at hover: k_xy * sum(omega_hover) / m, with
+  // 4 C_T omega^2 = m g.
+  const double m = v.params.mass_kg;
+  const double omega_hover = std::sqrt(m * 9.81 / (4 * v.params.thrust_constant));
+  const Eigen::Vector3f drag = v.estimator.params.As<KalmanParams>().core.drag_B;
+  CHECK(drag.x() ==
+        doctest::Approx(v.params.aero.drag_coefficients.x() * 4 * omega_hover / m).epsilon(0.005));
+  CHECK(drag.y() == drag.x());
+  CHECK(drag.z() == 0.0f);
+
+  for (std::uint64_t seed : {1, 2, 3}) {
+    CAPTURE(seed);
+    Scenario s = shipped;
+    s.swarm.seed = seed;
+    const double with_drag = FigureEightRms(s, 7.0);
+    // The firmware's platform default, dragB = 0: the filter explains the drag by a tilt.
+    s.swarm.vehicles[0].estimator.params.Mutable<KalmanParams>().core.drag_B.setZero();
+    const double without = FigureEightRms(s, 7.0);
+    MESSAGE("seed " << seed << ": ideal " << ideal * 100 << " cm, kalman " << with_drag * 100
+                    << " cm, with dragB = 0 " << without * 100 << " cm");
+    CHECK(with_drag < 1.5 * ideal);
+    CHECK(without > 2.0 * ideal);
+  }
 }
 
 TEST_CASE("kalman without a position source: the covariance of x and y grows, z stays bounded") {
