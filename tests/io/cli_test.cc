@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "io/commands.h"
+#include "tests/support/markdown.h"
 
 namespace {
 
@@ -176,11 +177,7 @@ TEST_CASE("README: the option tables are the ones generated from the commands' d
   CHECK(generated.size() >= 9);
   // The other way: no table of options in the README that no declaration makes.
   const std::string header = "| option | meaning |\n";
-  for (std::size_t at = readme.find(header); at != std::string::npos;
-       at = readme.find(header, at + 1)) {
-    std::size_t end = at;
-    while (end < readme.size() && readme[end] == '|') end = readme.find('\n', end) + 1;
-    const std::string table = readme.substr(at, end - at);
+  for (const std::string& table : cfswarm::test::MarkdownTables(readme, header)) {
     CAPTURE(table);
     CHECK(std::find(generated.begin(), generated.end(), table) != generated.end());
   }

@@ -10,6 +10,7 @@
 
 #include "io/scenario.h"
 #include "tests/support/files.h"
+#include "tests/support/markdown.h"
 
 namespace cfswarm {
 namespace {
@@ -35,17 +36,12 @@ TEST_CASE("README: the scenario key tables are the ones generated from the loade
   CHECK(generated.size() == 4);
   // The other way: no key table in the README that no rows make.
   const std::string header = "| key | type, unit | default | meaning and checks |\n";
-  int tables = 0;
-  for (std::size_t at = readme.find(header); at != std::string::npos;
-       at = readme.find(header, at + 1)) {
-    std::size_t end = at;
-    while (end < readme.size() && readme[end] == '|') end = readme.find('\n', end) + 1;
-    const std::string table = readme.substr(at, end - at);
+  const std::vector<std::string> tables = test::MarkdownTables(readme, header);
+  for (const std::string& table : tables) {
     CAPTURE(table);
     CHECK(std::find(generated.begin(), generated.end(), table) != generated.end());
-    ++tables;
   }
-  CHECK(tables == 4);
+  CHECK(tables.size() == 4);
 }
 
 TEST_CASE("scenario key tables: every key once per map, a sub-key under a documented map") {
