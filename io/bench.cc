@@ -273,7 +273,8 @@ int RunBench(const BenchOptions& options) {
       throw InputError(path + ": the benchmark needs a scenario with a 'swarms' entry");
     const int rate = scenario.swarm.physics_rate_hz;
     std::fprintf(stdout,
-                 "cfswarm bench: %s, full stack, %d Hz, %.1f simulated s per case (at least 10^6 "
+                 "cfswarm bench: %s, each drone with the template's sensors, estimator (or the "
+                 "case's) and controller, %d Hz, %.1f simulated s per case (at least 10^6 "
                  "vehicle-steps), no logging\n",
                  path.c_str(), rate, options.seconds);
     std::fprintf(stdout, "%-13s %9s %7s %8s %5s %6s %8s %8s %10s %14s %9s %9s %9s %9s %11s %8s\n",
