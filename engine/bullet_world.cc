@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 static_assert(
     sizeof(btScalar) == 8,
@@ -31,6 +32,148 @@ constexpr double kGroundHalfSize = 1.0e4;
 void NoProfileEnter(const char*) {}
 void NoProfileLeave() {}
 
+// Bullet's dynamic AABB tree broadphase, able to take a large batch of bodies at once.
+//
+// Bullet inserts a leaf by walking down from the root towards the nearer child and never
+// rebalances while it inserts. Bodies added in grid order (a swarm's ids run along the rows) build
+// a comb as deep as the grid has rows: 125,000 bodies in 125 columns make a tree 1,125 levels
+// deep, so adding n bodies costs O(n * rows) (64 us per body there, 8 s per partition at 10^6
+// vehicles), and every later leaf update walks down that far again. A batch of more than
+// kBalancedBatch bodies therefore gets its leaves as one balanced subtree, split at the median of
+// the centres along the widest axis, hung beside the existing tree; each new proxy then finds the
+// pairs it starts in, with the proxies made before it, as Bullet's createProxy does. Smaller
+// batches, and single bodies, are inserted by Bullet itself, exactly as before.
+class BatchBroadphase : public btDbvtBroadphase {
+ public:
+  static constexpr int kBalancedBatch = 1024;
+
+  // Between these, createProxy makes proxies without leaves; EndBatch builds the leaves.
+  void BeginBatch() { batching_ = true; }
+  void EndBatch();
+
+  btBroadphaseProxy* createProxy(const btVector3& aabb_min, const btVector3& aabb_max,
+                                 int shape_type, void* user, int group, int mask,
+                                 btDispatcher* dispatcher) override;
+
+ private:
+  btDbvtNode* NewNode();
+  // A balanced subtree over leaves_[begin, end).
+  btDbvtNode* Build(std::size_t begin, std::size_t end);
+
+  bool batching_ = false;
+  std::vector<btDbvtProxy*> pending_;  // in creation (unique id) order
+  std::vector<btDbvtNode*> leaves_;    // scratch of Build
+};
+
+btBroadphaseProxy* BatchBroadphase::createProxy(const btVector3& aabb_min,
+                                                const btVector3& aabb_max, int shape_type,
+                                                void* user, int group, int mask,
+                                                btDispatcher* dispatcher) {
+  if (!batching_) {
+    return btDbvtBroadphase::createProxy(aabb_min, aabb_max, shape_type, user, group, mask,
+                                         dispatcher);
+  }
+  // What Bullet's createProxy does, but the leaf: the proxy's id, its stage and its place at the
+  // head of the current stage's list.
+  auto* proxy = new (btAlignedAlloc(sizeof(btDbvtProxy), 16))
+      btDbvtProxy(aabb_min, aabb_max, user, group, mask);
+  proxy->stage = m_stageCurrent;
+  proxy->m_uniqueId = ++m_gid;
+  proxy->leaf = nullptr;
+  btDbvtProxy*& list = m_stageRoots[m_stageCurrent];
+  proxy->links[0] = nullptr;
+  proxy->links[1] = list;
+  if (list) list->links[0] = proxy;
+  list = proxy;
+  pending_.push_back(proxy);
+  return proxy;
+}
+
+btDbvtNode* BatchBroadphase::NewNode() {
+  // As btDbvt allocates its nodes, so that it frees these as its own.
+  auto* node = new (btAlignedAlloc(sizeof(btDbvtNode), 16)) btDbvtNode();
+  node->parent = nullptr;
+  node->childs[0] = node->childs[1] = nullptr;
+  return node;
+}
+
+btDbvtNode* BatchBroadphase::Build(std::size_t begin, std::size_t end) {
+  if (end - begin == 1) return leaves_[begin];
+  btVector3 lo = leaves_[begin]->volume.Center(), hi = lo;
+  for (std::size_t i = begin + 1; i < end; ++i) {
+    lo.setMin(leaves_[i]->volume.Center());
+    hi.setMax(leaves_[i]->volume.Center());
+  }
+  const int axis = (hi - lo).maxAxis();
+  // A strict total order (ties by unique id), so the halves, and the tree, are one function of
+  // the bodies whatever the sort's implementation.
+  const auto before = [axis](const btDbvtNode* a, const btDbvtNode* b) {
+    const btScalar ca = a->volume.Center()[axis], cb = b->volume.Center()[axis];
+    if (ca != cb) return ca < cb;
+    return static_cast<const btDbvtProxy*>(a->data)->m_uniqueId <
+           static_cast<const btDbvtProxy*>(b->data)->m_uniqueId;
+  };
+  const std::size_t mid = begin + (end - begin) / 2;
+  std::nth_element(leaves_.begin() + begin, leaves_.begin() + mid, leaves_.begin() + end, before);
+  btDbvtNode* node = NewNode();
+  node->childs[0] = Build(begin, mid);
+  node->childs[1] = Build(mid, end);
+  node->childs[0]->parent = node;
+  node->childs[1]->parent = node;
+  Merge(node->childs[0]->volume, node->childs[1]->volume, node->volume);
+  return node;
+}
+
+void BatchBroadphase::EndBatch() {
+  batching_ = false;
+  if (pending_.empty()) return;
+  btDbvt& set = m_sets[0];
+  leaves_.clear();
+  for (btDbvtProxy* proxy : pending_) {
+    btDbvtNode* leaf = NewNode();
+    leaf->volume = btDbvtVolume::FromMM(proxy->m_aabbMin, proxy->m_aabbMax);
+    leaf->data = proxy;
+    proxy->leaf = leaf;
+    leaves_.push_back(leaf);
+  }
+  btDbvtNode* subtree = Build(0, leaves_.size());
+  if (!set.m_root) {
+    set.m_root = subtree;
+  } else {
+    btDbvtNode* root = NewNode();
+    root->childs[0] = set.m_root;
+    root->childs[1] = subtree;
+    set.m_root->parent = root;
+    subtree->parent = root;
+    Merge(root->childs[0]->volume, root->childs[1]->volume, root->volume);
+    set.m_root = root;
+  }
+  set.m_leaves += static_cast<int>(pending_.size());
+  if (!m_deferedcollide) {
+    // The pairs each new proxy starts in with the proxies made before it (a later one of the
+    // batch finds this one itself), added as Bullet's tree collider adds them.
+    struct Collider : btDbvt::ICollide {
+      using btDbvt::ICollide::Process;
+      btDbvtBroadphase* broadphase = nullptr;
+      btDbvtProxy* proxy = nullptr;
+      void Process(const btDbvtNode* leaf) override {
+        auto* other = static_cast<btDbvtProxy*>(leaf->data);
+        if (other == proxy || other->m_uniqueId > proxy->m_uniqueId) return;
+        broadphase->m_paircache->addOverlappingPair(other, proxy);
+        ++broadphase->m_newpairs;
+      }
+    } collider;
+    collider.broadphase = this;
+    for (btDbvtProxy* proxy : pending_) {
+      collider.proxy = proxy;
+      m_sets[0].collideTV(m_sets[0].m_root, proxy->leaf->volume, collider);
+      m_sets[1].collideTV(m_sets[1].m_root, proxy->leaf->volume, collider);
+    }
+  }
+  pending_.clear();
+  leaves_.clear();
+}
+
 }  // namespace
 
 // One independent Bullet world with its own ground.
@@ -45,7 +188,7 @@ struct Partition {
   }
   btDefaultCollisionConfiguration collision_config{PoolSizes()};
   btCollisionDispatcher dispatcher{&collision_config};
-  btDbvtBroadphase broadphase;
+  BatchBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
   std::unique_ptr<btRigidBody> ground_body;
@@ -196,6 +339,9 @@ void BulletWorld::AddBodies(const std::vector<BodySpec>& specs,
   impl_->partition_of.resize(first + n);
   for (int p = 0; p < num_partitions(); ++p) {
     Partition& part = *impl_->partitions[p];
+    const bool batch =
+        std::count(partitions.begin(), partitions.end(), p) > BatchBroadphase::kBalancedBatch;
+    if (batch) part.broadphase.BeginBatch();
     for (int i = 0; i < n; ++i) {
       if (partitions[i] != p) continue;
       const int index = first + i;
@@ -206,11 +352,30 @@ void BulletWorld::AddBodies(const std::vector<BodySpec>& specs,
       impl_->bodies[index] = std::move(body);
       impl_->partition_of[index] = p;
     }
+    if (batch) part.broadphase.EndBatch();
   }
 }
 
 int BulletWorld::num_bodies() const { return static_cast<int>(impl_->bodies.size()); }
 int BulletWorld::num_partitions() const { return static_cast<int>(impl_->partitions.size()); }
+
+int BulletWorld::broadphase_depth(int partition) const {
+  // Iterative: a comb of a badly built tree is as deep as it has leaves.
+  int depth = 0;
+  std::vector<std::pair<const btDbvtNode*, int>> stack;
+  const btDbvtNode* root = impl_->partitions[partition]->broadphase.m_sets[0].m_root;
+  if (root) stack.emplace_back(root, 1);
+  while (!stack.empty()) {
+    const auto [node, d] = stack.back();
+    stack.pop_back();
+    depth = std::max(depth, d);
+    if (node->isinternal()) {
+      stack.emplace_back(node->childs[0], d + 1);
+      stack.emplace_back(node->childs[1], d + 1);
+    }
+  }
+  return depth;
+}
 int BulletWorld::partition_of(int body) const { return impl_->partition_of[body]; }
 const std::vector<int>& BulletWorld::members(int partition) const {
   return impl_->partitions[partition]->members;

@@ -50,6 +50,9 @@ class BulletWorld {
   void AddBodies(const std::vector<BodySpec>& specs, const std::vector<int>& partitions);
   int num_bodies() const;
   int num_partitions() const;
+  // The depth of a partition's broadphase tree of moving bodies (for tests of its balance: every
+  // body added and every leaf update walks down it).
+  int broadphase_depth(int partition) const;
   int partition_of(int body) const;
   // The bodies of a partition, in ascending index order.
   const std::vector<int>& members(int partition) const;

@@ -18,19 +18,10 @@
 #include "io/input_error.h"
 #include "io/param_files.h"
 #include "io/scenario.h"
+#include "io/text.h"
 
 namespace cfswarm {
 namespace {
-
-// Resident set size of this process, KiB (from /proc/self/status).
-double ResidentKiB(const char* field) {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind(field, 0) == 0) return std::stod(line.substr(std::string(field).size()));
-  }
-  return 0;
-}
 
 // Clutter: `count` distinct 5 cm voxels at random in the swarm's footprint (1 m around it),
 // from the ground to 0.8 m, under drones hovering at 1 m: the broadphase sees them all.
@@ -72,7 +63,7 @@ struct CaseAero {
 
 BenchResult RunCase(const Scenario& scenario, const std::string& estimator, int vehicles,
                     int threads, int voxels, double seconds, CaseAero aero_case) {
-  const double rss_before = ResidentKiB("VmRSS:");
+  const double rss_before = ProcessMemoryKiB("VmRSS:");
   VehicleGroup group = scenario.groups.front();
   if (!estimator.empty()) group.vehicle.spec.estimator = LoadEstimator(estimator);
   group.formation.count = vehicles;
@@ -117,7 +108,7 @@ BenchResult RunCase(const Scenario& scenario, const std::string& estimator, int 
   r.physics_us = 1e6 * times.physics_cpu_s() / vehicle_steps;
   r.serial_us = 1e6 * times.serial_s() / vehicle_steps;
   for (int s = 0; s < kStageCount; ++s) r.stage_us[s] = 1e6 * times.cpu_s[s] / vehicle_steps;
-  r.memory_kib_per_vehicle = (ResidentKiB("VmHWM:") - rss_before) / vehicles;
+  r.memory_kib_per_vehicle = (ProcessMemoryKiB("VmHWM:") - rss_before) / vehicles;
   return r;
 }
 
@@ -199,7 +190,7 @@ int RunSoak(const BenchOptions& options) {
     const int threads = options.threads.empty() || options.threads.front() == 0
                             ? (n < 400 ? 1 : 2)
                             : options.threads.front();
-    const double rss_start_kib = ResidentKiB("VmRSS:");
+    const double rss_start_kib = ProcessMemoryKiB("VmRSS:");
     Swarm swarm(std::move(config), threads);
     const Tick every = std::max<Tick>(1, swarm.clock().TickAt(options.soak_every_s));
     const Tick total = swarm.clock().TickAt(options.seconds);
@@ -232,7 +223,7 @@ int RunSoak(const BenchOptions& options) {
         ok += status == VehicleStatus::kOk;
         crashed += status == VehicleStatus::kCrashed;
       }
-      const double rss = ResidentKiB("VmRSS:") / 1024, hwm = ResidentKiB("VmHWM:") / 1024;
+      const double rss = ProcessMemoryKiB("VmRSS:") / 1024, hwm = ProcessMemoryKiB("VmHWM:") / 1024;
       rtf_min = rows ? std::min(rtf_min, rtf) : rtf;
       rtf_max = rows ? std::max(rtf_max, rtf) : rtf;
       if (rows == 0) rss_first = rss;

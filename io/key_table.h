@@ -6,6 +6,7 @@
 // (io/scenario_keys.h), and a test fails when the README and the rows disagree.
 #pragma once
 
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -47,12 +48,14 @@ template <class Context>
 struct KeyTable {
   std::vector<KeyRow<Context>> rows;
 
-  // The keys a map of this section may hold, in row order.
-  std::vector<std::string> Keys() const {
-    std::vector<std::string> keys;
-    for (const KeyRow<Context>& row : rows) {
-      if (!row.documents_sub_key()) keys.push_back(row.key);
-    }
+  // The keys a map of this section may hold, in row order. Listed once per table, not once per
+  // map read: a scenario of 10^6 vehicles checks that many maps against the same list.
+  const std::vector<std::string>& Keys() const {
+    std::call_once(keys_listed, [this] {
+      for (const KeyRow<Context>& row : rows) {
+        if (!row.documents_sub_key()) keys.push_back(row.key);
+      }
+    });
     return keys;
   }
 
@@ -93,6 +96,10 @@ struct KeyTable {
 
   // A list's entries (`setpoints[]`): documented as "key[].sub".
   bool is_list_entry = false;
+
+  // Keys(), listed on the first call.
+  mutable std::once_flag keys_listed{};
+  mutable std::vector<std::string> keys{};
 };
 
 // The README's table: "| key | type, unit | default | meaning and checks |" and one line a key.

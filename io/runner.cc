@@ -89,6 +89,8 @@ int RunScenario(const RunOptions& options) {
   // files, the options): exit status 2. After it, the run failed: 1.
   bool running = false;
   try {
+    const auto setup_start = SteadyClock::now();
+    const double rss_start_kib = ProcessMemoryKiB("VmRSS:");
     Scenario scenario = LoadScenario(options.scenario);
     const std::string& crazyflies =
         options.crazyflies.empty() ? scenario.crazyflies : options.crazyflies;
@@ -139,9 +141,17 @@ int RunScenario(const RunOptions& options) {
     std::vector<std::unique_ptr<RunHook>> hooks;
     for (const auto& make : options.hooks) hooks.push_back(make(swarm, scenario));
     if (!options.quiet) {
-      std::fprintf(stderr, "cfswarm: %s: %d vehicle(s), %.1f s at %d Hz, %d thread(s)%s\n",
+      // Setup: loading, building the swarm and its hooks. Memory: the growth of the peak resident
+      // set over it, per vehicle (as `cfswarm bench` reports it).
+      const double setup_s =
+          std::chrono::duration<double>(SteadyClock::now() - setup_start).count();
+      const double kib_per_vehicle =
+          (ProcessMemoryKiB("VmHWM:") - rss_start_kib) / std::max(1, swarm.size());
+      std::fprintf(stderr,
+                   "cfswarm: %s: %d vehicle(s), %.1f s at %d Hz, %d thread(s)%s; setup %.2f s, "
+                   "%.1f KiB per vehicle\n",
                    options.scenario.c_str(), swarm.size(), duration_s, clock.rate_hz, threads,
-                   options.realtime ? ", real time" : "");
+                   options.realtime ? ", real time" : "", setup_s, kib_per_vehicle);
     }
     g_interrupted = 0;
     std::signal(SIGINT, OnInterrupt);

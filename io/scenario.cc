@@ -169,11 +169,14 @@ const Table& VehicleKeys() {
 }
 
 // A swarm template's keys: the vehicle keys without `id` and `spawn`.
-std::vector<std::string> TemplateKeys() {
-  std::vector<std::string> keys;
-  for (const std::string& k : VehicleKeys().Keys()) {
-    if (k != "id" && k != "spawn") keys.push_back(k);
-  }
+const std::vector<std::string>& TemplateKeys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> list;
+    for (const std::string& k : VehicleKeys().Keys()) {
+      if (k != "id" && k != "spawn") list.push_back(k);
+    }
+    return list;
+  }();
   return keys;
 }
 
@@ -734,15 +737,21 @@ VehicleSpec Instantiate(const VehicleTemplate& vehicle, const std::string& id,
   return spec;
 }
 
-std::vector<VehicleSpec> ExpandGroup(const VehicleGroup& group, int physics_rate_hz) {
+void ExpandGroup(const VehicleGroup& group, int physics_rate_hz, std::vector<VehicleSpec>* out) {
   const std::vector<Eigen::Vector3d> points = MakeFormation(group.formation);
-  std::vector<VehicleSpec> specs;
-  specs.reserve(points.size());
+  // Grown geometrically: many small swarms in one scenario stay linear.
+  const std::size_t needed = out->size() + points.size();
+  if (needed > out->capacity()) out->reserve(std::max(needed, 2 * out->capacity()));
   for (std::size_t i = 0; i < points.size(); ++i) {
-    specs.push_back(Instantiate(group.vehicle,
-                                group.id_prefix + std::to_string(group.first_index + i), points[i],
-                                group.formation.yaw_rad, group.stagger_s * i, physics_rate_hz));
+    out->push_back(Instantiate(group.vehicle,
+                               group.id_prefix + std::to_string(group.first_index + i), points[i],
+                               group.formation.yaw_rad, group.stagger_s * i, physics_rate_hz));
   }
+}
+
+std::vector<VehicleSpec> ExpandGroup(const VehicleGroup& group, int physics_rate_hz) {
+  std::vector<VehicleSpec> specs;
+  ExpandGroup(group, physics_rate_hz, &specs);
   return specs;
 }
 
@@ -1152,7 +1161,7 @@ void ReadSwarms(const Reader& r, const YAML::Node& list, const std::string& wher
                  " s, past the limit of " + FormatNumber(kMaxTimeS) + " s");
     }
     if (!s["formation"]["origin"]) group.formation.origin_W.z() = size.z() / 2;
-    for (VehicleSpec& spec : ExpandGroup(group, rate)) config.vehicles.push_back(std::move(spec));
+    ExpandGroup(group, rate, &config.vehicles);
     scenario.groups.push_back(std::move(group));
   }
 }

@@ -130,6 +130,8 @@ WorldSpec LoadWorld(const std::string& path);
 
 // The specs of a group's vehicles at the physics rate (the benchmark re-expands with other counts).
 std::vector<VehicleSpec> ExpandGroup(const VehicleGroup& group, int physics_rate_hz);
+// The same, appended to `out` (one vector for a scenario's swarms, no copies).
+void ExpandGroup(const VehicleGroup& group, int physics_rate_hz, std::vector<VehicleSpec>* out);
 VehicleSpec Instantiate(const VehicleTemplate& vehicle, const std::string& id,
                         const Eigen::Vector3d& spawn_p_W, double spawn_yaw_rad, double delay_s,
                         int physics_rate_hz);

@@ -1,6 +1,7 @@
 // Small text helpers of the command-line programs.
 #pragma once
 
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,18 @@ inline std::string EscapeForMessage(const std::string& s, std::size_t max = 80) 
   }
   if (s.size() > max) out += "...";
   return out;
+}
+
+// A memory figure of this process from /proc/self/status, KiB: "VmRSS:" (resident now) or
+// "VmHWM:" (the peak resident set); 0 where the system has no such file.
+inline double ProcessMemoryKiB(const char* field) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  const std::string key = field;
+  while (std::getline(in, line)) {
+    if (line.rfind(key, 0) == 0) return std::stod(line.substr(key.size()));
+  }
+  return 0;
 }
 
 }  // namespace cfswarm

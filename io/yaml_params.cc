@@ -1,5 +1,6 @@
 #include "io/yaml_params.h"
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -76,7 +77,10 @@ void RefuseDuplicateKeys(const std::string& path, const YAML::Node& node, const 
 
 namespace {
 thread_local YamlFileCache* active_cache = nullptr;
+std::atomic<long> files_parsed{0};
 }  // namespace
+
+long YamlFilesParsed() { return files_parsed.load(); }
 
 YamlFileCache::YamlFileCache() : outer_(active_cache) { active_cache = this; }
 YamlFileCache::~YamlFileCache() { active_cache = outer_; }
@@ -92,6 +96,7 @@ YAML::Node LoadYamlFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) FailFile(path, "cannot open the file");
   std::vector<YAML::Node> documents;
+  ++files_parsed;
   try {
     documents = YAML::LoadAll(in);
   } catch (const YAML::Exception& e) {

@@ -17,6 +17,10 @@ namespace cfswarm {
 // document, and no map gives a key twice (both refused with the line).
 YAML::Node LoadYamlFile(const std::string& path);
 
+// How many files LoadYamlFile has read and parsed in this process (not the trees a cache
+// returned): tests count a scenario's reads with it.
+long YamlFilesParsed();
+
 // While one of these lives (on this thread), LoadYamlFile parses each path once and returns the
 // same tree after: a scenario of 20,000 vehicles naming one profile reads that profile once.
 class YamlFileCache {

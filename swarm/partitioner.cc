@@ -102,7 +102,9 @@ void Partitioner::Assign(const std::vector<BodyState>& states, const std::vector
     }
     order_[k + 1] = v;
   }
-  if (moves > budget) std::sort(order_.begin(), order_.end(), before);
+  last_moves_ = moves;
+  last_full_sort_ = moves > budget;
+  if (last_full_sort_) std::sort(order_.begin(), order_.end(), before);
   parent_.resize(n);
   std::iota(parent_.begin(), parent_.end(), 0);
   constexpr double kJoin2 = kJoinDistance * kJoinDistance;

@@ -32,6 +32,11 @@ class Partitioner {
   void Assign(const std::vector<BodyState>& states, const std::vector<int>& current,
               std::vector<int>* next);
 
+  // The work of the last Assign's sort, for tests of its complexity: the insertion sort's moves
+  // (at most 8n + 64 before it hands over) and whether it handed over to std::sort.
+  long last_insertion_moves() const { return last_moves_; }
+  bool last_full_sort() const { return last_full_sort_; }
+
  private:
   int Slab(double coordinate) const;
   static std::int64_t CellIndex(double coordinate);
@@ -44,6 +49,8 @@ class Partitioner {
   std::vector<int> order_;   // vehicle indices sorted by cell (nearly sorted tick to tick)
   std::vector<int> parent_;  // union-find
   std::vector<int> label_;
+  long last_moves_ = 0;
+  bool last_full_sort_ = false;
 };
 
 }  // namespace cfswarm

@@ -45,23 +45,32 @@ Swarm::Swarm(SwarmConfig config, int num_threads) : config_(std::move(config)), 
   clock_.rate_hz = config_.physics_rate_hz;
   contact_gap_ticks_ = std::max<Tick>(1, config_.physics_rate_hz / 20);
   clock_.tick = 0;
-  auto& specs = config_.vehicles;
-  std::sort(specs.begin(), specs.end(),
-            [](const VehicleSpec& a, const VehicleSpec& b) { return NaturalLess(a.id, b.id); });
-  for (std::size_t i = 1; i < specs.size(); ++i) {
-    if (specs[i].id == specs[i - 1].id) {
-      throw std::invalid_argument("two vehicles have the id '" + specs[i].id + "'");
+  // The vehicles in id order: vehicle i is config_.vehicles[order[i]] (an index sort, so no spec
+  // is moved; ids are unique, so any sort gives this order).
+  std::vector<VehicleSpec>& all_specs = config_.vehicles;
+  const std::size_t n = all_specs.size();
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&all_specs](std::size_t a, std::size_t b) {
+    return NaturalLess(all_specs[a].id, all_specs[b].id);
+  });
+  for (std::size_t i = 1; i < n; ++i) {
+    if (all_specs[order[i]].id == all_specs[order[i - 1]].id) {
+      throw std::invalid_argument("two vehicles have the id '" + all_specs[order[i]].id + "'");
     }
   }
-  const std::size_t n = specs.size();
+  const auto specs = [&all_specs, &order](std::size_t i) -> VehicleSpec& {
+    return all_specs[order[i]];
+  };
   const int partitions = config_.physics_partitions > 0
                              ? config_.physics_partitions
                              : std::clamp(static_cast<int>(n / 400), 1, 8);
   std::vector<Eigen::Vector3d> spawn;
   std::vector<BodyState> spawn_states(n);
+  spawn.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
-    spawn.push_back(specs[i].spawn_p_W);
-    spawn_states[i].p_W = specs[i].spawn_p_W;
+    spawn.push_back(specs(i).spawn_p_W);
+    spawn_states[i].p_W = specs(i).spawn_p_W;
   }
   partitioner_ = std::make_unique<Partitioner>(partitions, spawn);
   partitioner_->Assign(spawn_states, {}, &partition_);
@@ -79,8 +88,9 @@ Swarm::Swarm(SwarmConfig config, int num_threads) : config_(std::move(config)), 
   for (auto& b : omega_) b.assign(n, RotorSpeeds{0, 0, 0, 0});
   non_finite_.assign(n, 0);
   std::vector<BodySpec> bodies;
+  bodies.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const VehicleSpec& spec = specs[i];
+    VehicleSpec& spec = specs(i);
     vehicles_.push_back(std::make_unique<Vehicle>(spec, config_.physics_rate_hz, config_.seed,
                                                   config_.world.physics.gravity_W));
     const WorldAero& aero = config_.world.aero;
@@ -90,7 +100,12 @@ Swarm::Swarm(SwarmConfig config, int num_threads) : config_(std::move(config)), 
     body.p_W = spec.spawn_p_W;
     body.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(spec.spawn_yaw_rad, Eigen::Vector3d::UnitZ()));
     bodies.push_back(body);
+    // The vehicle and its physics hold what they need: the spec's scripts go now, for the next
+    // vehicles to reuse the memory.
+    spec = VehicleSpec();
   }
+  // The specs are used up (config().vehicles is empty from here on).
+  std::vector<VehicleSpec>().swap(all_specs);
   world_->AddBodies(bodies, partition_);
   for (std::size_t k = 0; k < config_.world.obstacles.size(); ++k) {
     // Bullet holds the geometry from here on; only the obstacle's name and counts are kept.
@@ -105,7 +120,7 @@ Swarm::Swarm(SwarmConfig config, int num_threads) : config_(std::move(config)), 
   bool downwash = false;
   for (std::size_t i = 0; i < n; ++i) {
     downwash = downwash || physics_[i].downwash();
-    const Crazyflie2Params& p = specs[i].params;
+    const Crazyflie2Params& p = vehicles_[i]->params();
     reach_m =
         std::max(reach_m, MakeWake(p.aero, Eigen::Vector3d::Zero(), 1.0, 1.0).MaxHorizontalReach());
     extent_m = std::max(extent_m, std::hypot(p.arm_length_m, p.rotor_height_m));

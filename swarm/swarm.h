@@ -118,7 +118,8 @@ class Swarm {
   StageTimes times() const;
   // The downwash field of the current tick; null when no vehicle feels downwash.
   const DownwashField* downwash() const { return downwash_.get(); }
-  // The configuration; obstacles keep their names, but their shapes live in Bullet only.
+  // The configuration; obstacles keep their names, but their shapes live in Bullet only, and the
+  // vehicle specs are used up by the vehicles (`vehicles` is empty: read vehicle(i) instead).
   const SwarmConfig& config() const { return config_; }
 
  private:

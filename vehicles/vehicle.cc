@@ -47,13 +47,14 @@ StateEstimate SpawnEstimate(const VehicleSpec& spec) {
 }
 
 // The sources the profile mounts, if any (a vehicle without any has no suite at all, so its
-// random streams and its tick are those of a vehicle before the suite existed).
-std::optional<SensorSuite> MakeSensors(const VehicleSpec& spec, int physics_rate_hz,
-                                       std::uint64_t run_seed) {
+// random streams and its tick are those of a vehicle before the suite existed). On the heap: a
+// suite is some 20 KiB (the Multi-ranger's beams), which a vehicle without one must not carry.
+std::unique_ptr<SensorSuite> MakeSensors(const VehicleSpec& spec, int physics_rate_hz,
+                                         std::uint64_t run_seed) {
   const SensorSuiteSpec mounted = MountedSensors(spec.params.sensors);
-  if (mounted.empty()) return std::nullopt;
-  return std::make_optional<SensorSuite>(mounted, physics_rate_hz, run_seed, HashId(spec.id),
-                                         spec.id + ": ");
+  if (mounted.empty()) return nullptr;
+  return std::make_unique<SensorSuite>(mounted, physics_rate_hz, run_seed, HashId(spec.id),
+                                       spec.id + ": ");
 }
 
 }  // namespace

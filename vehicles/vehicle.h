@@ -169,7 +169,7 @@ class Vehicle {
   const ImuSample& imu_sample() const { return frame_.imu; }
   const SensorFrame& sensor_frame() const { return frame_; }
   // The motion capture and decks its profile mounts; null if none.
-  const SensorSuite* sensors() const { return sensors_ ? &*sensors_ : nullptr; }
+  const SensorSuite* sensors() const { return sensors_.get(); }
 
   VehicleStatus status() const { return status_; }
   // A crashed vehicle with motors_off gets zero rotor commands from then on.
@@ -205,7 +205,7 @@ class Vehicle {
   Imu imu_;
   int imu_divisor_;
   Odometry odometry_;
-  std::optional<SensorSuite> sensors_;
+  std::unique_ptr<SensorSuite> sensors_;  // null without mounted sensors
   const char* estimator_name_;
   std::unique_ptr<Estimator> estimator_;
   Tick landed_tick_ = -1;  // when the commander last finished a landing; -1: never

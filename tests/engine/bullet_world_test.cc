@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 namespace cfswarm {
 namespace {
@@ -251,6 +252,43 @@ TEST_CASE(
       placed.q_WB * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX());
   CHECK(s.q_WB.angularDistance(expected) < 1e-9);
   CHECK((s.w_B - placed.w_B).norm() < 1e-9);
+}
+
+// A large batch of bodies gets a balanced broadphase tree (engine/bullet_world.cc,
+// BatchBroadphase) instead of the comb that inserting a grid row by row makes, and flies exactly
+// as bodies added one by one: the same pairs, found in the same order.
+TEST_CASE("BulletWorld: a large batch gets a balanced broadphase and flies like single bodies") {
+  const int columns = 40, rows = 60, n = columns * rows;
+  std::vector<BodySpec> specs;
+  for (int i = 0; i < n; ++i) {
+    // Every third row on the ground, the others falling from 5 to 35 cm, 0.3 m apart: each
+    // body touches only the ground.
+    const double z = (i / columns) % 3 == 0 ? 0.015 : 0.05 + 0.01 * (i % 31);
+    specs.push_back(CrazyflieBody({0.3 * (i % columns), 0.3 * (i / columns), z}));
+  }
+  WorldConfig config;
+  BulletWorld batch(config, kDt), single(config, kDt);
+  batch.AddBodies(specs, std::vector<int>(n, 0));
+  for (const BodySpec& spec : specs) single.AddBody(spec);
+  // Balanced: within a few levels of log2(n) = 11.2 (plus the ground's root). One by one, the
+  // tree is a comb about as deep as the grid has rows and columns.
+  CHECK(batch.broadphase_depth(0) <= 15);
+  CHECK(single.broadphase_depth(0) >= rows);
+  for (int step = 0; step < 400; ++step) {
+    batch.Step();
+    single.Step();
+  }
+  int on_ground = 0;
+  for (int i = 0; i < n; ++i) {
+    const BodyState a = batch.State(i), b = single.State(i);
+    CAPTURE(i);
+    CHECK(a.p_W == b.p_W);
+    CHECK(a.v_W == b.v_W);
+    CHECK(a.w_B == b.w_B);
+    CHECK(a.q_WB.coeffs() == b.q_WB.coeffs());
+    on_ground += a.p_W.z() < 0.02;
+  }
+  CHECK(on_ground == n);  // all landed: every body had its ground contact
 }
 
 TEST_CASE("BulletWorld: invalid configurations are rejected") {

@@ -11,6 +11,7 @@
 #include "engine/limits.h"
 #include "io/input_error.h"
 #include "io/scenario.h"
+#include "io/yaml_params.h"
 #include "swarm/partitioner.h"
 #include "tests/support/files.h"
 #include "worlds/occupancy_map.h"
@@ -246,6 +247,45 @@ TEST_CASE(
   }
   CHECK(partitioner.axis() == 0);
   CHECK(moved > 0);  // a chain straddles the cut: the test sees the join
+  // The work, counted: the first call stopped its insertion sort within the budget of 8n + 64
+  // moves and sorted the rest; the next one, from the same positions, moves nothing.
+  CHECK(partitioner.last_full_sort());
+  CHECK(partitioner.last_insertion_moves() <= 8L * n + 64 + n);
+  std::vector<int> again;
+  partitioner.Assign(states, next, &again);
+  CHECK_FALSE(partitioner.last_full_sort());
+  CHECK(partitioner.last_insertion_moves() == 0);
+  CHECK(again == next);
+}
+
+// Loading reads each profile and gains file once, however many vehicles name it: a scenario of
+// 1,000 explicit vehicles and a swarm of 1,000 parses exactly the files that one vehicle does.
+TEST_CASE("1,000 vehicles naming one profile and one gains file read each file once (item 7)") {
+  const std::string vehicle =
+      "{profile: crazyflie2_forster, controller: pid, gains: pid, estimator: complementary, "
+      "setpoints: [{t: 0, pos: [0, 0, 1]}]";
+  const auto scenario = [&](int explicit_vehicles, int swarm) {
+    std::string text = "duration: 1\nvehicles:\n";
+    for (int i = 0; i < explicit_vehicles; ++i) {
+      text += "  - " + vehicle + ", id: v" + std::to_string(i) + ", spawn: [" +
+              std::to_string(i % 40) + ", " + std::to_string(i / 40) + ", 0.02]}\n";
+    }
+    text += "swarms:\n  - {id_prefix: s, formation: {count: " + std::to_string(swarm) +
+            ", spacing: 0.5, origin: [0, 100, 0.02]}, template: " + vehicle + "}}\n";
+    return text;
+  };
+  const auto parses = [](const std::string& path, std::size_t vehicles) {
+    const long before = YamlFilesParsed();
+    const Scenario s = LoadScenario(path);
+    CHECK(s.swarm.vehicles.size() == vehicles);
+    return YamlFilesParsed() - before;
+  };
+  const auto dir = TempDir("limits", "reads");
+  const long one = parses(WriteFile(dir / "one.yaml", scenario(1, 1)), 2);
+  const long many = parses(WriteFile(dir / "many.yaml", scenario(1000, 1000)), 2000);
+  // The scenario, the profile (and the profile it extends), the pid gains, the filter's file.
+  CHECK(one == 5);
+  CHECK(many == one);
 }
 
 }  // namespace
