@@ -1,7 +1,10 @@
 #include "swarm/swarm.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
+#include <functional>
 #include <stdexcept>
 
 namespace cfswarm {
@@ -82,7 +85,7 @@ Swarm::Swarm(SwarmConfig config, int num_threads) : config_(std::move(config)), 
     static_geometry_.Add(config_.world.obstacles[k].shapes, static_cast<int>(k));
   }
   static_geometry_.Build();
-  vehicles_.reserve(n);
+  BuildVehicles(specs, n);
   physics_.reserve(n);
   for (auto& b : truth_) b.resize(n);
   for (auto& b : omega_) b.assign(n, RotorSpeeds{0, 0, 0, 0});
@@ -91,12 +94,10 @@ Swarm::Swarm(SwarmConfig config, int num_threads) : config_(std::move(config)), 
   bodies.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     VehicleSpec& spec = specs(i);
-    vehicles_.push_back(std::make_unique<Vehicle>(spec, config_.physics_rate_hz, config_.seed,
-                                                  config_.world.physics.gravity_W));
     const WorldAero& aero = config_.world.aero;
     physics_.emplace_back(spec, config_.physics_rate_hz,
                           AeroSwitches{aero.ground_effect, aero.drag, aero.downwash});
-    BodySpec body = vehicles_.back()->body_spec();
+    BodySpec body = vehicles_[i]->body_spec();
     body.p_W = spec.spawn_p_W;
     body.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(spec.spawn_yaw_rad, Eigen::Vector3d::UnitZ()));
     bodies.push_back(body);
@@ -135,6 +136,44 @@ Swarm::Swarm(SwarmConfig config, int num_threads) : config_(std::move(config)), 
 }
 
 Swarm::~Swarm() = default;
+
+void Swarm::BuildVehicles(const std::function<VehicleSpec&(std::size_t)>& specs, std::size_t n) {
+  // On every thread, in blocks claimed in order: a vehicle is a function of its own spec and the
+  // run's seed only, so the vehicles are the same on any number of threads. At 10^6 vehicles this
+  // is most of the setup (their memory is first touched here). The error reported is the one of
+  // the lowest vehicle that fails, as a serial build would report it: blocks past a failure are
+  // skipped, every block before it still runs up to its own first failure.
+  vehicles_.resize(n);
+  constexpr std::size_t kBlock = 256;
+  std::atomic<std::size_t> next_block{0};
+  std::atomic<std::size_t> first_failure{n};
+  std::vector<std::exception_ptr> failure(pool_.size());
+  std::vector<std::size_t> failure_at(pool_.size(), n);
+  auto build = [&](int thread) {
+    for (;;) {
+      const std::size_t begin = next_block.fetch_add(kBlock);
+      if (begin >= n || begin > first_failure.load()) return;
+      for (std::size_t i = begin; i < std::min(n, begin + kBlock); ++i) {
+        try {
+          vehicles_[i] = std::make_unique<Vehicle>(specs(i), config_.physics_rate_hz, config_.seed,
+                                                   config_.world.physics.gravity_W);
+        } catch (...) {
+          if (i < failure_at[thread]) {
+            failure_at[thread] = i;
+            failure[thread] = std::current_exception();
+          }
+          std::size_t lowest = first_failure.load();
+          while (i < lowest && !first_failure.compare_exchange_weak(lowest, i)) {
+          }
+          break;
+        }
+      }
+    }
+  };
+  pool_.Run(build);
+  const auto worst = std::min_element(failure_at.begin(), failure_at.end());
+  if (*worst < n) std::rethrow_exception(failure[worst - failure_at.begin()]);
+}
 
 std::string Swarm::BodyName(int body) const {
   if (body == ContactPair::kGround) return "ground";

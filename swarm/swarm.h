@@ -8,6 +8,7 @@
 
 #include <array>
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -136,6 +137,8 @@ class Swarm {
     int end;
   };
 
+  // vehicles_[i] from specs(i), i < n, on all threads.
+  void BuildVehicles(const std::function<VehicleSpec&(std::size_t)>& specs, std::size_t n);
   template <bool kTimed>
   void RunTick();
   // Work claimed by the threads during the parallel part: -1 / false when none is left.

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cstring>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include "io/param_files.h"
 #include "swarm/formation.h"
@@ -86,6 +88,31 @@ VehicleSpec Idle(const std::string& id, const Eigen::Vector3d& p_W) {
   spec.controller = LoadController("crazys");
   spec.spawn_p_W = p_W;
   return spec;
+}
+
+// The vehicles are built on every thread; a bad spec is reported as a serial build would report
+// it: the lowest vehicle (in id order) that fails, whatever the thread count.
+TEST_CASE(
+    "building the vehicles on 2 threads reports the lowest failing vehicle, as 1 thread does") {
+  SwarmConfig config;
+  for (int i = 0; i < 3000; ++i) {
+    config.vehicles.push_back(
+        Idle("cf" + std::to_string(i + 1), {0.5 * (i % 60), 0.5 * (i / 60), 1.0}));
+  }
+  ScheduledAction velocity;
+  velocity.kind = ScheduledAction::Kind::kVelocity;  // CrazyS takes position set-points only
+  for (int bad : {2900, 1700, 2100}) config.vehicles[bad].actions.push_back(velocity);
+  for (int threads : {1, 2}) {
+    CAPTURE(threads);
+    std::string message;
+    try {
+      const Swarm swarm(config, threads);
+    } catch (const std::invalid_argument& e) {
+      message = e.what();
+    }
+    CAPTURE(message);
+    CHECK(message.find("vehicle 'cf1701'") != std::string::npos);
+  }
 }
 
 TEST_CASE("a drone dropped onto the ground comes to rest on it") {
