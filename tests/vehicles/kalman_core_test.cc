@@ -44,8 +44,10 @@ TEST_CASE("Kalman: Init sets the initial variances and the attitude of the initi
   CHECK(d.P(kKalmanPX, kKalmanPX) == doctest::Approx(1e-4));
   CHECK(d.P(kKalmanD2, kKalmanD2) == doctest::Approx(1e-4));
   CHECK(d.P(kKalmanX, kKalmanY) == 0.0f);
-  CHECK(d.q[0] == doctest::Approx(std::cos(0.4)));
-  CHECK(d.q[3] == doctest::Approx(std::sin(0.4)));
+  // The firmware's fast cosine and sine of 0.4 (the table's entries 160/161 and 16/17 of 512,
+  // interpolated at 0.5949 and 0.2676), not the exact 0.9210610 and 0.3894183.
+  CHECK(d.q[0] == doctest::Approx(0.9210442).epsilon(2e-7));
+  CHECK(d.q[3] == doctest::Approx(0.3894113).epsilon(2e-7));
   // The firmware leaves R at the identity until the first finalization.
   CHECK(d.R == Eigen::Matrix3f::Identity());
   CHECK(d.last_prediction_ms == 42u);
@@ -127,6 +129,76 @@ PredictionError PredictOnly(int predict_rate_hz, bool flying, Gyro gyro, Force f
   REQUIRE(estimator.counters().resets == 0);
   REQUIRE(estimator.flying() == flying);
   return e;
+}
+
+TEST_CASE("Kalman: FastSin and FastCos interpolate the firmware's table of 512 steps a turn") {
+  // Exact at the nodes, including the table's rounding to 8 decimals: sin(2 pi 16 / 512).
+  CHECK(FastSin(0.0f) == 0.0f);
+  CHECK(FastCos(0.0f) == 1.0f);
+  CHECK(FastSin(static_cast<float>(2 * M_PI * 16 / 512)) ==
+        doctest::Approx(0.19509032).epsilon(2e-7));
+  // Between them linear: cos(0.2) lies at 0.2975 between the entries 144 (0.98078528) and 145
+  // (0.97831737), which gives 0.9800511 (the exact cosine is 0.9800666).
+  CHECK(FastCos(0.2f) ==
+        doctest::Approx(0.98078528 * 0.70249 + 0.97831737 * 0.29751).epsilon(2e-7));
+  CHECK(std::fabs(FastCos(0.2f) - std::cos(0.2)) > 1e-5);
+  // Periodic, odd and even as the functions they approximate; the error of the interpolation is at
+  // most (2 pi / 512)^2 / 8 = 1.9e-5.
+  double worst = 0;
+  for (int i = -40000; i <= 40000; ++i) {
+    const float x = static_cast<float>(i) * 1e-4f;
+    worst = std::max(worst, std::fabs(FastCos(x) - std::cos(static_cast<double>(x))));
+    worst = std::max(worst, std::fabs(FastSin(x) - std::sin(static_cast<double>(x))));
+  }
+  CHECK(worst < 1.9e-5);
+  CHECK(worst > 1.8e-5);
+  CHECK(FastSin(-0.3f) == doctest::Approx(-FastSin(0.3f)).epsilon(1e-6));
+  CHECK(FastCos(0.3f + static_cast<float>(2 * M_PI)) ==
+        doctest::Approx(FastCos(0.3f)).epsilon(1e-5));
+}
+
+TEST_CASE("Kalman: a scalar update leaves the covariance exactly symmetric") {
+  // The firmware computes p = 0.5 P_ij + 0.5 P_ji + (K_i r) K_j once per pair i <= j and writes it
+  // to both entries; (K_j r) K_i rounds differently for some pairs, so a dense gain would leave
+  // the two triangles a rounding apart if each were computed on its own.
+  KalmanCore core(ShippedKalmanParams().core);
+  core.Init(0);
+  Rng rng(7);
+  KalmanMatrix L;
+  for (int i = 0; i < kKalmanDim; ++i) {
+    for (int j = 0; j < kKalmanDim; ++j) L(i, j) = static_cast<float>(0.1 * rng.Normal());
+  }
+  core.mutable_data().P = L * L.transpose() + 0.01f * KalmanMatrix::Identity();
+  core.mutable_data().P = (0.5f * core.data().P + 0.5f * core.data().P.transpose()).eval();
+  for (int n = 0; n < 200; ++n) {
+    KalmanRow h;
+    for (int i = 0; i < kKalmanDim; ++i) h(i) = static_cast<float>(rng.Normal());
+    core.ScalarUpdate(h, static_cast<float>(rng.Normal()), 0.05f);
+    REQUIRE(core.data().P == core.data().P.transpose());
+  }
+}
+
+TEST_CASE("Kalman: P h' is summed in index order, as the firmware's matrix product") {
+  // Row 0 of P is (1, 2^-24, 2^-24, 2^-24, 2^-24, 0...): in index order each 2^-24 is half an ulp
+  // of 1 and rounds away (ties to even), so (P h')_0 = 1 for h = (1, 1, 1, 1, 1, 0...); any other
+  // grouping adds two of them first and gets 1 + 2^-23 or more. Rows 1-4 are (2^-24, ..., 1 on the
+  // diagonal): 1 too. Then h P h' + r = 5 + 3 = 8 and every gain is 1/8 exactly.
+  KalmanCore core(ShippedKalmanParams().core);
+  core.Init(0);
+  KalmanMatrix& P = core.mutable_data().P;
+  P.setZero();
+  const float tiny = std::ldexp(1.0f, -24);
+  for (int k = 1; k <= 4; ++k) {
+    P(0, k) = P(k, 0) = tiny;
+    P(k, k) = 1;
+  }
+  P(0, 0) = 1;
+  for (int k = 5; k < kKalmanDim; ++k) P(k, k) = 1;
+  core.mutable_data().S.setZero();
+  KalmanRow h = KalmanRow::Zero();
+  h.head<5>().setOnes();
+  core.ScalarUpdate(h, 1.0f, std::sqrt(3.0f));
+  for (int k = 0; k < 5; ++k) CHECK(core.data().S(k) == 0.125f);
 }
 
 TEST_CASE("Kalman: prediction alone follows the exact integration of the IMU stream") {

@@ -20,7 +20,9 @@ TEST_CASE("Kalman onboard: the controller flies the state of the previous task s
   KalmanOnboard onboard(test::ShippedKalmanParams(), 1000, 1000);
   onboard.Reset(Eigen::Vector3d(0, 0, 0.5), 0.3);
   CHECK(onboard.estimate().p_W.z() == doctest::Approx(0.5));
-  CHECK(onboard.estimate().rpy.z() == doctest::Approx(0.3).epsilon(1e-6));
+  // The initial quaternion comes from the firmware's fast cosine and sine (FastCos, FastSin),
+  // which put the yaw 8e-6 rad short of 0.3, as on the Crazyflie.
+  CHECK(onboard.estimate().rpy.z() == doctest::Approx(0.3).epsilon(5e-5));
   SensorReadings none;
   // The task runs once the gyro bias is found (not before 1 s).
   Tick k = 0;

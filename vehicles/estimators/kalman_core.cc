@@ -1,10 +1,65 @@
 #include "vehicles/estimators/kalman_core.h"
 
+#include <array>
 #include <cmath>
 
 namespace cfswarm {
 
 namespace {
+
+// The table of FastSin/FastCos: sin at 512 equal steps of a turn, each rounded to 8 decimals as
+// the firmware's math library prints its table (with pi = 3.14159265358979), then to float.
+constexpr int kTrigTableSize = 512;
+const std::array<float, kTrigTableSize + 1>& TrigTable() {
+  static const std::array<float, kTrigTableSize + 1> table = [] {
+    std::array<float, kTrigTableSize + 1> t{};
+    for (int n = 0; n <= kTrigTableSize; ++n) {
+      const double v = std::sin(2.0 * 3.14159265358979 * n / kTrigTableSize);
+      t[static_cast<std::size_t>(n)] = static_cast<float>(std::nearbyint(v * 1e8) / 1e8);
+    }
+    return t;
+  }();
+  return table;
+}
+
+// Linear interpolation in the table at `turns` (the angle in turns, any sign), in single
+// precision and in the firmware's order of operations.
+float TrigInterpolate(float turns) {
+  auto n = static_cast<std::int32_t>(turns);
+  if (turns < 0.0f) --n;
+  turns = turns - static_cast<float>(n);
+  float findex = static_cast<float>(kTrigTableSize) * turns;
+  auto index = static_cast<std::uint16_t>(findex);
+  if (index >= kTrigTableSize) {
+    index = 0;
+    findex -= static_cast<float>(kTrigTableSize);
+  }
+  const float fract = findex - static_cast<float>(index);
+  const auto& t = TrigTable();
+  const float a = t[index];
+  const float b = t[static_cast<std::size_t>(index) + 1];
+  return (1.0f - fract) * a + fract * b;
+}
+
+// C = A B with every entry summed over k = 0..8 in order from 0, as the firmware's matrix
+// product does; Eigen's products may group the sum differently, and the rounding differences
+// grow through the filter's feedback.
+KalmanMatrix Multiply(const KalmanMatrix& a, const KalmanMatrix& b) {
+  KalmanMatrix c;
+  for (int i = 0; i < kKalmanDim; ++i) {
+    for (int j = 0; j < kKalmanDim; ++j) {
+      float sum = 0.0f;
+      for (int k = 0; k < kKalmanDim; ++k) sum += a(i, k) * b(k, j);
+      c(i, j) = sum;
+    }
+  }
+  return c;
+}
+
+// A P A' as the firmware computes it: (A P) first, then times A'.
+KalmanMatrix Congruence(const KalmanMatrix& a, const KalmanMatrix& p) {
+  return Multiply(Multiply(a, p), a.transpose());
+}
 
 // a (x) b for quaternions (w, x, y, z), Hamilton product: with b a rotation in the body frame this
 // turns q_WB into the attitude rotated by b, as the firmware composes its increments.
@@ -19,8 +74,8 @@ void QuatMul(const float a[4], const float b[4], float out[4]) {
 // angle keeps the division finite and makes a zero vector the identity.
 void RotationVectorToQuat(float v0, float v1, float v2, float eps, float dq[4]) {
   const float angle = std::sqrt(v0 * v0 + v1 * v1 + v2 * v2) + eps;
-  const float ca = std::cos(angle / 2.0f);
-  const float sa = std::sin(angle / 2.0f);
+  const float ca = FastCos(angle / 2.0f);
+  const float sa = FastSin(angle / 2.0f);
   dq[0] = ca;
   dq[1] = sa * v0 / angle;
   dq[2] = sa * v1 / angle;
@@ -50,6 +105,9 @@ void SetAttitudeBlock(float d0, float d1, float d2, KalmanMatrix* A) {
 
 }  // namespace
 
+float FastSin(float x) { return TrigInterpolate(x * 0.159154943092f); }
+float FastCos(float x) { return TrigInterpolate(x * 0.159154943092f + 0.25f); }
+
 Eigen::Matrix3f KalmanRotation(const float q[4]) {
   Eigen::Matrix3f R;
   R(0, 0) = q[0] * q[0] + q[1] * q[1] - q[2] * q[2] - q[3] * q[3];
@@ -67,10 +125,10 @@ Eigen::Matrix3f KalmanRotation(const float q[4]) {
 void KalmanCore::Init(std::uint32_t now_ms) {
   data_ = KalmanCoreData{};
   data_.S.segment<3>(kKalmanX) = params_.initial_p_W;
-  data_.initial_q[0] = std::cos(params_.initial_yaw_rad / 2);
+  data_.initial_q[0] = FastCos(params_.initial_yaw_rad / 2);
   data_.initial_q[1] = 0;
   data_.initial_q[2] = 0;
-  data_.initial_q[3] = std::sin(params_.initial_yaw_rad / 2);
+  data_.initial_q[3] = FastSin(params_.initial_yaw_rad / 2);
   for (int i = 0; i < 4; ++i) data_.q[i] = data_.initial_q[i];
   // R stays the identity whatever the yaw: the firmware refreshes it only in Finalize, which runs
   // after the first prediction.
@@ -148,9 +206,7 @@ void KalmanCore::Predict(const Eigen::Vector3f& acc_B, const Eigen::Vector3f& gy
 
   // The covariance first, linearised about the state before the step; the process noise is added
   // separately (AddProcessNoise).
-  const KalmanMatrix A = PredictionJacobian(gyro_B, dt, flying);
-  const KalmanMatrix AP = A.lazyProduct(data_.P);
-  data_.P = AP.lazyProduct(A.transpose());
+  data_.P = Congruence(PredictionJacobian(gyro_B, dt, flying), data_.P);
 
   KalmanVector& S = data_.S;
   const Eigen::Matrix3f& R = data_.R;
@@ -234,7 +290,12 @@ void KalmanCore::AddProcessNoise(std::uint32_t now_ms) {
 
 void KalmanCore::ScalarUpdate(const KalmanRow& h, float error, float std_dev) {
   KalmanMatrix& P = data_.P;
-  const KalmanVector PHt = P.lazyProduct(h.transpose());
+  KalmanVector PHt;
+  for (int i = 0; i < kKalmanDim; ++i) {
+    float sum = 0.0f;
+    for (int k = 0; k < kKalmanDim; ++k) sum += P(i, k) * h(k);
+    PHt(i) = sum;
+  }
   const float r = std_dev * std_dev;
   // Innovation variance h P h' + r, summed in the firmware's order.
   float hphr = r;
@@ -249,14 +310,22 @@ void KalmanCore::ScalarUpdate(const KalmanRow& h, float error, float std_dev) {
   // Joseph form (KH - I) P (KH - I)', then + K r K' with symmetry and bounds below.
   KalmanMatrix KH_I = K * h;
   KH_I.diagonal().array() -= 1.0f;
-  const KalmanMatrix tmp = KH_I.lazyProduct(P);
-  P = tmp.lazyProduct(KH_I.transpose());
+  P = Congruence(KH_I, P);
   // + K r K', symmetry and the bounds, element by element as the firmware's loop over i <= j:
-  // p = 0.5 P_ij + 0.5 P_ji + K_i r K_j.
-  const KalmanMatrix sym = (0.5f * P + 0.5f * P.transpose()) + (K * r) * K.transpose();
-  P = (sym.array() <= params_.max_covariance).select(sym, params_.max_covariance);
+  // p = 0.5 P_ij + 0.5 P_ji + (K_i r) K_j, written to both (i, j) and (j, i). (K_j r) K_i can
+  // round differently, so the lower triangle must not be computed on its own.
   for (int i = 0; i < kKalmanDim; ++i) {
-    if (P(i, i) < params_.min_covariance) P(i, i) = params_.min_covariance;
+    for (int j = i; j < kKalmanDim; ++j) {
+      const float p = 0.5f * P(i, j) + 0.5f * P(j, i) + K(i) * r * K(j);
+      float bounded = p;
+      if (!(p <= params_.max_covariance)) {
+        bounded = params_.max_covariance;  // NaN too
+      } else if (i == j && p < params_.min_covariance) {
+        bounded = params_.min_covariance;
+      }
+      P(i, j) = bounded;
+      P(j, i) = bounded;
+    }
   }
   data_.is_updated = true;
 }
@@ -280,8 +349,7 @@ bool KalmanCore::Finalize() {
     // with d = v / 2 (first order of tan(|v|/2) v/|v|); Mueller, Hehn and D'Andrea 2016.
     KalmanMatrix A = KalmanMatrix::Identity();
     SetAttitudeBlock(v0 / 2, v1 / 2, v2 / 2, &A);
-    const KalmanMatrix AP = A.lazyProduct(data_.P);
-    data_.P = AP.lazyProduct(A.transpose());
+    data_.P = Congruence(A, data_.P);
   }
   data_.R = KalmanRotation(data_.q);
   S(kKalmanD0) = 0;

@@ -136,6 +136,13 @@ class KalmanCore {
   KalmanCoreData data_;
 };
 
+// The firmware's sine and cosine (its math library's fast versions): linear interpolation in a
+// table of sin at 512 equal steps of a turn, off the exact values by up to 1.9e-5. The filter
+// uses them where the firmware does (the initial yaw, the rotation of q by the gyro and by the
+// attitude error).
+float FastSin(float x_rad);
+float FastCos(float x_rad);
+
 // The rotation matrix (body to world) of a unit quaternion (w, x, y, z), in the firmware's order
 // of operations.
 Eigen::Matrix3f KalmanRotation(const float q[4]);
