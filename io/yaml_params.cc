@@ -8,6 +8,8 @@
 #include <sstream>
 #include <vector>
 
+#include <yaml-cpp/eventhandler.h>
+
 namespace cfswarm {
 
 std::string FormatNumber(double value) {
@@ -73,6 +75,66 @@ void RefuseDuplicateKeys(const std::string& path, const YAML::Node& node, const 
   }
 }
 
+// Sees where each YAML document of a file starts and where its first node other than a null is.
+class DocumentEvents : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    start = mark;
+    content = false;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { Content(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    Content(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    Content(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    Content(mark);
+  }
+  void OnMapEnd() override {}
+
+  YAML::Mark start;  // where the document starts
+  bool content = false;
+  YAML::Mark first;  // its first node, once content
+
+ private:
+  void Content(const YAML::Mark& mark) {
+    if (!content) first = mark;
+    content = true;
+  }
+};
+
+// Refuses a second document: every reader would ignore it. This replaces yaml-cpp's LoadAll,
+// which (in Debian 12's 0.7) never returns on some malformed inputs (a stray ',' after an
+// indented map, "  a: b\n ,"): its parser then yields an empty document for ever without moving
+// on, each one kept in memory. Here a document that starts where the one before it started is
+// such a stall, refused at its line; otherwise every document moves forward, so the loop ends.
+void CheckDocuments(const std::string& path, const std::string& text) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentEvents events;
+  YAML::Mark previous = YAML::Mark::null_mark();
+  for (int k = 0; parser.HandleNextDocument(events); ++k) {
+    if (k > 0 && events.content) {
+      FailFile(path + ":" + std::to_string(events.first.line + 1),
+               "key '(top level)': a second YAML document ('---'); a file holds one "
+               "scenario, world or parameter set");
+    }
+    if (k > 0 && events.start.pos == previous.pos) {
+      FailFile(path + ":" + std::to_string(events.start.line + 1),
+               "key '(top level)': not valid YAML here (the parser cannot go on past it)");
+    }
+    previous = events.start;
+  }
+}
+
 }  // namespace
 
 namespace {
@@ -93,27 +155,22 @@ YAML::Node LoadYamlFile(const std::string& path) {
   // A folder opens like a file but fails on the first read, with only libstdc++'s words.
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) FailFile(path, "is a folder, not a file");
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) FailFile(path, "cannot open the file");
-  std::vector<YAML::Node> documents;
+  std::ostringstream text;
+  text << in.rdbuf();
+  YAML::Node document;
   ++files_parsed;
   try {
-    documents = YAML::LoadAll(in);
+    CheckDocuments(path, text.str());
+    document = YAML::Load(text.str());
   } catch (const YAML::Exception& e) {
     throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
-  // A second document would be ignored by every reader: refuse it rather than drop it silently.
-  for (std::size_t k = 1; k < documents.size(); ++k) {
-    if (!documents[k].IsNull()) {
-      FailAt(path, documents[k], "(top level)",
-             "a second YAML document ('---'); a file holds one scenario, world or parameter set");
-    }
-  }
-  if (documents.empty()) return YAML::Node();
   long visits = 0;
-  RefuseDuplicateKeys(path, documents.front(), NodePath{}, &visits);
-  if (active_cache) active_cache->files_.emplace(path, documents.front());
-  return documents.front();
+  RefuseDuplicateKeys(path, document, NodePath{}, &visits);
+  if (active_cache) active_cache->files_.emplace(path, document);
+  return document;
 }
 
 std::string KeyName(const std::string& file, const YAML::Node& node, const std::string& where) {

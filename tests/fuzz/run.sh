@@ -9,8 +9,12 @@ cd "$(dirname "$0")/../.."
 scale=${1:-1}
 dir=build-fuzz
 command -v clang++ > /dev/null || { echo "fuzz: clang++ is not installed, nothing to do"; exit 0; }
+# ccache, where installed, makes a rebuild after a small change quick; the build works without it.
+launcher=()
+command -v ccache > /dev/null &&
+  launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 CC=clang CXX=clang++ cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCFSWARM_FUZZ=ON \
-  -DCFSWARM_WERROR=OFF > "$dir.cmake.log" 2>&1 || { cat "$dir.cmake.log"; exit 1; }
+  -DCFSWARM_WERROR=OFF ${launcher[@]+"${launcher[@]}"} > "$dir.cmake.log" 2>&1 || { cat "$dir.cmake.log"; exit 1; }
 targets=(scenario octomap log dds_command)
 cmake --build "$dir" -j"$(nproc)" --target "${targets[@]/#/fuzz_}"
 # Inputs per target at scale 1 (about half a minute each on one core of a 2-core machine).

@@ -123,6 +123,10 @@ TEST_CASE("a key given twice and a second YAML document are refused, never half-
           4, "vehicles[0].controller", {"twice"});
   Refused("second_document", "duration: 1\nvehicles: [{id: cf1}]\n---\nduration: 7\n", 4,
           "(top level)", {"second YAML document"});
+  // yaml-cpp's parser stalls on a stray ',' after an indented map (for ever, in LoadAll): refused
+  // at the ',' (a libFuzzer finding, tests/fuzz/corpus/scenario/regression_yaml_stall_comma.yaml).
+  Refused("stray_comma", "  duration: 1\n ,\nvehicles: [{id: cf1}]\n", 2, "(top level)",
+          {"not valid YAML"});
   // A document marker alone, or a trailing empty document, is still one scenario.
   const std::string one = WriteFile(TempDir("limits", "one_document") / "s.yaml",
                                     "---\nduration: 2\nvehicles: [{id: cf1}]\n---\n");
