@@ -17,7 +17,8 @@ CC=clang CXX=clang++ cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCF
   -DCFSWARM_WERROR=OFF ${launcher[@]+"${launcher[@]}"} > "$dir.cmake.log" 2>&1 || { cat "$dir.cmake.log"; exit 1; }
 targets=(scenario octomap log dds_command)
 cmake --build "$dir" -j"$(nproc)" --target "${targets[@]/#/fuzz_}"
-# Inputs per target at scale 1 (about half a minute each on one core of a 2-core machine).
+# Inputs per target at scale 1 (.ci/run's budget): 10, 5, 6 and under 1 s on a 2-core machine at
+# load 5; scale 10 took 447, 409, 243 and 41 s at load 10.
 declare -A runs=([scenario]=1500 [octomap]=20000 [log]=20000 [dds_command]=100000)
 export CFSWARM_DATA_DIR=$PWD
 for t in "${targets[@]}"; do
