@@ -2,79 +2,108 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace cfswarm {
 
-std::int64_t DownwashField::Cell(double v) const {
-  return static_cast<std::int64_t>(std::floor(v / cell_m_));
-}
-
-std::uint32_t DownwashField::Bucket(std::int64_t cx, std::int64_t cy) const {
-  const std::uint64_t h = static_cast<std::uint64_t>(cx) * 0x9E3779B97F4A7C15ull ^
-                          static_cast<std::uint64_t>(cy) * 0xC2B2AE3D27D4EB4Full;
-  return static_cast<std::uint32_t>((h ^ (h >> 29)) & mask_);
-}
-
 void DownwashField::Build(std::span<const Wake> wakes) {
-  // Buckets: a power of two, at least twice the vehicles, fixed by the largest swarm seen.
-  std::uint32_t buckets = 16;
-  while (buckets < 2 * wakes.size()) buckets *= 2;
-  if (buckets - 1 > mask_) {
-    mask_ = buckets - 1;
-    start_.assign(buckets + 1, 0);
-    fill_.assign(buckets, 0);
-  }
-  bucket_of_.resize(wakes.size());
-  std::fill(start_.begin(), start_.end(), 0);
+  // The wakes' columns, and the range they span.
+  const std::size_t n = wakes.size();
+  scratch_.resize(n);
+  std::int64_t x_lo = 0, x_hi = -1, y_lo = 0, y_hi = -1;
   int count = 0;
-  for (std::size_t i = 0; i < wakes.size(); ++i) {
+  radius_max_ = spread_max_ = reach_max_ = 0;
+  for (std::size_t i = 0; i < n; ++i) {
     const Wake& w = wakes[i];
+    Scratch& s = scratch_[i];
     if (!(w.reach_m > 0) || !w.origin_W.allFinite()) {
-      bucket_of_[i] = -1;
+      s.bucket = -1;
       continue;
     }
-    const std::uint32_t b = Bucket(Cell(w.origin_W.x()), Cell(w.origin_W.y()));
-    bucket_of_[i] = static_cast<std::int32_t>(b);
-    ++start_[b + 1];
-    ++count;
+    s = {Cell(w.origin_W.x()), Cell(w.origin_W.y()), 0};
+    if (count++ == 0) {
+      x_lo = x_hi = s.cx;
+      y_lo = y_hi = s.cy;
+    } else {
+      x_lo = std::min(x_lo, s.cx);
+      x_hi = std::max(x_hi, s.cx);
+      y_lo = std::min(y_lo, s.cy);
+      y_hi = std::max(y_hi, s.cy);
+    }
+    radius_max_ = std::max(radius_max_, w.radius_m);
+    spread_max_ = std::max(spread_max_, w.spread);
+    reach_max_ = std::max(reach_max_, w.reach_m);
   }
-  for (std::size_t b = 1; b < start_.size(); ++b) start_[b] += start_[b - 1];
-  entries_.resize(count);
-  std::copy(start_.begin(), start_.end() - 1, fill_.begin());
-  for (std::size_t i = 0; i < wakes.size(); ++i) {
-    if (bucket_of_[i] < 0) continue;
-    const Wake& w = wakes[i];
-    entries_[fill_[bucket_of_[i]]++] = {w, static_cast<std::int32_t>(i),
-                                        static_cast<std::int32_t>(Cell(w.origin_W.x())),
-                                        static_cast<std::int32_t>(Cell(w.origin_W.y()))};
+  // Hash buckets: a power of two, at least twice the vehicles; the dense grid may use twice as
+  // many. Allocated for the largest swarm seen.
+  std::size_t hash_buckets = 16;
+  while (hash_buckets < 2 * n) hash_buckets *= 2;
+  const std::size_t capacity = 2 * hash_buckets;
+  if (capacity > capacity_) {
+    capacity_ = capacity;
+    start_.assign(capacity_ + 2, 0);
+    fill_.assign(capacity_ + 1, 0);
+    bounds_.resize(capacity_ + 1);
+    row_top_.resize(capacity_);
+    block_top_.resize(capacity_);
   }
-}
-
-void DownwashField::Sample(const Eigen::Vector3d& centre_W, std::span<const Eigen::Vector3d> p_W,
-                           int self, std::span<double> u2) const {
-  std::fill(u2.begin(), u2.end(), 0.0);
-  if (entries_.empty() || !centre_W.allFinite()) return;
-  const std::int64_t cx = Cell(centre_W.x());
-  const std::int64_t cy = Cell(centre_W.y());
-  for (std::int64_t dx = -1; dx <= 1; ++dx) {
-    for (std::int64_t dy = -1; dy <= 1; ++dy) {
-      const std::uint32_t b = Bucket(cx + dx, cy + dy);
-      for (std::int32_t e = start_[b]; e < start_[b + 1]; ++e) {
-        const Entry& entry = entries_[e];
-        // A bucket may hold other columns (hash collisions): only this column's wakes count.
-        if (entry.cx != cx + dx || entry.cy != cy + dy || entry.vehicle == self) continue;
-        // Whole drones out of the wake (its points are within extent_m_ of the CoG): above its
-        // origin, below its reach, or beside its widest radius down to there.
-        const Wake& w = entry.wake;
-        const double dz = w.origin_W.z() - centre_W.z();
-        if (dz + extent_m_ <= 0 || dz - extent_m_ > w.reach_m) continue;
-        const double r_max = Wake::kCutoff * (w.radius_m + w.spread * (dz + extent_m_)) + extent_m_;
-        const double ox = centre_W.x() - w.origin_W.x();
-        const double oy = centre_W.y() - w.origin_W.y();
-        if (ox * ox + oy * oy > r_max * r_max) continue;
-        for (std::size_t j = 0; j < p_W.size(); ++j) u2[j] += w.VelocitySquared(p_W[j]);
+  // The span in doubles: cells far apart would overflow an integer difference.
+  const double nx = static_cast<double>(x_hi) - static_cast<double>(x_lo) + 3;
+  const double ny = static_cast<double>(y_hi) - static_cast<double>(y_lo) + 3;
+  dense_ = count > 0 && nx * ny <= static_cast<double>(capacity);
+  std::size_t buckets = hash_buckets;
+  if (dense_) {
+    x0_ = x_lo - 1;
+    y0_ = y_lo - 1;
+    nx_ = static_cast<std::int64_t>(nx);
+    ny_ = static_cast<std::int64_t>(ny);
+    buckets = static_cast<std::size_t>(nx_ * ny_);
+  } else {
+    mask_ = static_cast<std::uint32_t>(hash_buckets - 1);
+  }
+  sentinel_ = static_cast<std::uint32_t>(buckets);
+  std::fill(start_.begin(), start_.begin() + buckets + 2, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    Scratch& s = scratch_[i];
+    if (s.bucket < 0) continue;
+    const std::uint32_t b = Bucket(s.cx, s.cy);
+    s.bucket = static_cast<std::int32_t>(b);
+    const Eigen::Vector3d& o = wakes[i].origin_W;
+    Bounds& box = bounds_[b];
+    if (start_[b + 1]++ == 0) {
+      box = {o.x(), o.x(), o.y(), o.y(), o.z(), o.z()};
+    } else {
+      box = {std::min(box.x_lo, o.x()), std::max(box.x_hi, o.x()), std::min(box.y_lo, o.y()),
+             std::max(box.y_hi, o.y()), std::min(box.z_lo, o.z()), std::max(box.z_hi, o.z())};
+    }
+  }
+  if (dense_) {
+    // The highest origin in each 3 x 3 block of columns (inner columns only: Sample asks only
+    // about a drone in one), as the maximum over rows of the maximum over columns.
+    constexpr double kNone = -std::numeric_limits<double>::infinity();
+    auto top = [&](std::int64_t b) { return start_[b + 1] > 0 ? bounds_[b].z_hi : kNone; };
+    for (std::int64_t iy = 0; iy < ny_; ++iy) {
+      for (std::int64_t ix = 1; ix < nx_ - 1; ++ix) {
+        const std::int64_t b = iy * nx_ + ix;
+        row_top_[b] = std::max(std::max(top(b - 1), top(b)), top(b + 1));
       }
     }
+    for (std::int64_t iy = 1; iy < ny_ - 1; ++iy) {
+      for (std::int64_t ix = 1; ix < nx_ - 1; ++ix) {
+        const std::int64_t b = iy * nx_ + ix;
+        block_top_[b] = std::max(std::max(row_top_[b - nx_], row_top_[b]), row_top_[b + nx_]);
+      }
+    }
+  }
+  for (std::size_t b = 1; b < buckets + 2; ++b) start_[b] += start_[b - 1];
+  entries_.resize(count);
+  std::copy(start_.begin(), start_.begin() + buckets + 1, fill_.begin());
+  for (std::size_t i = 0; i < n; ++i) {
+    const Scratch& s = scratch_[i];
+    if (s.bucket < 0) continue;
+    entries_[fill_[s.bucket]++] = {wakes[i], static_cast<std::int32_t>(i),
+                                   static_cast<std::int32_t>(s.cx),
+                                   static_cast<std::int32_t>(s.cy)};
   }
 }
 

@@ -6,6 +6,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -29,6 +31,14 @@ class DownwashField {
   // u2[j] = the sum over the wakes of every vehicle but `self` of u^2 at p_W[j]; `centre_W` (the
   // drone's CoG) picks the columns.
   void Sample(const Eigen::Vector3d& centre_W, std::span<const Eigen::Vector3d> p_W, int self,
+              std::span<double> u2) const {
+    Sample(
+        centre_W, self, [&] { return p_W; }, u2);
+  }
+  // The same, with the points from points() (a std::span<const Eigen::Vector3d> of u2's size),
+  // called at most once and only if some wake may reach the drone: most drones have none above.
+  template <class Points>
+  void Sample(const Eigen::Vector3d& centre_W, int self, Points&& points,
               std::span<double> u2) const;
 
   double cell_m() const { return cell_m_; }
@@ -41,16 +51,139 @@ class DownwashField {
     std::int32_t cx;
     std::int32_t cy;
   };
+  // The bounding box of the origins of a bucket's wakes: a drone that no wake from within the
+  // box can reach (by the per-entry tests of Sample, with the field's widest wake) skips the
+  // bucket unread. Exact: it leaves out only entries those tests would (floating-point rounding
+  // is monotone, so the box's tests are never stricter than an entry's).
+  struct Bounds {
+    double x_lo, x_hi, y_lo, y_hi, z_lo, z_hi;
+  };
+  // The bucket of column (cx, cy): while the columns with wakes, with a margin of one column
+  // around, fit a dense grid of at most twice the hash's buckets, row-major over that grid
+  // (neighbouring columns are neighbours in memory; a column outside it maps to the empty bucket
+  // sentinel_), else a hash (a bucket may then hold several columns). Which bucket holds a column
+  // changes no sum: Sample adds the columns in a fixed order and each column's wakes in vehicle
+  // order.
   std::uint32_t Bucket(std::int64_t cx, std::int64_t cy) const;
-  std::int64_t Cell(double v) const;
+  // floor(v / cell_m_), without a call to floor.
+  std::int64_t Cell(double v) const {
+    const double q = v / cell_m_;
+    const auto t = static_cast<std::int64_t>(q);
+    return t - (static_cast<double>(t) > q);
+  }
 
   double cell_m_;
   double extent_m_;
-  std::uint32_t mask_ = 0;
-  std::vector<Entry> entries_;           // grouped by bucket, each bucket in vehicle order
-  std::vector<std::int32_t> start_;      // entries of bucket b: [start_[b], start_[b + 1])
-  std::vector<std::int32_t> bucket_of_;  // per wake, scratch
-  std::vector<std::int32_t> fill_;       // scratch
+  bool dense_ = false;
+  std::int64_t x0_ = 0, y0_ = 0, nx_ = 0, ny_ = 0;  // the dense grid's first column and size
+  std::uint32_t mask_ = 0;                          // the hash's buckets - 1
+  std::uint32_t sentinel_ = 0;                      // an empty bucket: the buckets in use
+  std::size_t capacity_ = 0;                        // buckets allocated
+  // The largest b0, k and reach of the wakes in the field (the bounds' tests use them).
+  double radius_max_ = 0;
+  double spread_max_ = 0;
+  double reach_max_ = 0;
+  std::vector<Entry> entries_;       // grouped by bucket, each bucket in vehicle order
+  std::vector<std::int32_t> start_;  // entries of bucket b: [start_[b], start_[b + 1])
+  std::vector<Bounds> bounds_;       // per bucket; set for buckets with entries only
+  // Dense grid only: the highest wake origin of the 3 x 3 block of columns around each inner
+  // column (-inf for none), and scratch (of the 3 columns of a row).
+  std::vector<double> block_top_;
+  std::vector<double> row_top_;
+  struct Scratch {
+    std::int64_t cx, cy;
+    std::int32_t bucket;  // -1: left out
+  };
+  std::vector<Scratch> scratch_;    // per wake
+  std::vector<std::int32_t> fill_;  // per bucket
 };
+
+inline std::uint32_t DownwashField::Bucket(std::int64_t cx, std::int64_t cy) const {
+  if (dense_) {
+    const std::int64_t ix = cx - x0_, iy = cy - y0_;
+    if (ix < 0 || ix >= nx_ || iy < 0 || iy >= ny_) return sentinel_;
+    return static_cast<std::uint32_t>(iy * nx_ + ix);
+  }
+  const std::uint64_t h = static_cast<std::uint64_t>(cx) * 0x9E3779B97F4A7C15ull ^
+                          static_cast<std::uint64_t>(cy) * 0xC2B2AE3D27D4EB4Full;
+  return static_cast<std::uint32_t>((h ^ (h >> 29)) & mask_);
+}
+
+template <class Points>
+void DownwashField::Sample(const Eigen::Vector3d& centre_W, int self, Points&& points,
+                           std::span<double> u2) const {
+  std::fill(u2.begin(), u2.end(), 0.0);
+  if (entries_.empty() || !centre_W.allFinite()) return;
+  std::span<const Eigen::Vector3d> p_W;
+  bool have_points = false;
+  const double x = centre_W.x(), y = centre_W.y(), z = centre_W.z();
+  const std::int64_t cx = Cell(x);
+  const std::int64_t cy = Cell(y);
+  auto column = [&](std::uint32_t b, std::int64_t col_x, std::int64_t col_y) {
+    if (start_[b] == start_[b + 1]) return;
+    // The whole bucket out of reach: the tests below for the box of its origins and the widest
+    // wake (each passes whatever an entry's own test passes).
+    const Bounds& box = bounds_[b];
+    const double dz_hi = box.z_hi - z;
+    const double r_box =
+        Wake::kCutoff * (radius_max_ + spread_max_ * (dz_hi + extent_m_)) + extent_m_;
+    const double gx = std::max(std::max(x - box.x_hi, box.x_lo - x), 0.0);
+    const double gy = std::max(std::max(y - box.y_hi, box.y_lo - y), 0.0);
+    if ((dz_hi + extent_m_ <= 0) | ((box.z_lo - z) - extent_m_ > reach_max_) |
+        (gx * gx + gy * gy > r_box * r_box)) {
+      return;
+    }
+    for (std::int32_t e = start_[b]; e < start_[b + 1]; ++e) {
+      const Entry& entry = entries_[e];
+      // A bucket may hold other columns (hash collisions): only this column's wakes count.
+      if (entry.cx != col_x || entry.cy != col_y || entry.vehicle == self) continue;
+      // Whole drones out of the wake (its points are within extent_m_ of the CoG): above its
+      // origin, below its reach, or beside its widest radius down to there.
+      const Wake& w = entry.wake;
+      const double dz = w.origin_W.z() - z;
+      if (dz + extent_m_ <= 0 || dz - extent_m_ > w.reach_m) continue;
+      const double r_max = Wake::kCutoff * (w.radius_m + w.spread * (dz + extent_m_)) + extent_m_;
+      const double ox = x - w.origin_W.x();
+      const double oy = y - w.origin_W.y();
+      if (ox * ox + oy * oy > r_max * r_max) continue;
+      if (!have_points) {
+        p_W = points();
+        have_points = true;
+      }
+      for (std::size_t j = 0; j < p_W.size(); ++j) u2[j] += w.VelocitySquared(p_W[j]);
+    }
+  };
+  // The 3 x 3 columns around the drone's, always in this order (the sums do not depend on which
+  // are skipped). Inside the dense grid (it has a margin of one column): none at all if the
+  // block's highest origin is too low, else only the columns within the horizontal reach that
+  // the highest origin's wake has at the drone's height (plus a margin for rounding): the
+  // entries of the others would fail their horizontal test.
+  const std::int64_t ix = cx - x0_, iy = cy - y0_;
+  if (dense_ && ix >= 1 && ix < nx_ - 1 && iy >= 1 && iy < ny_ - 1) {
+    const std::int64_t base = iy * nx_ + ix;
+    const double dz_top = block_top_[base] - z;
+    if (!(dz_top + extent_m_ > 0)) return;
+    const double r = Wake::kCutoff * (radius_max_ + spread_max_ * (dz_top + extent_m_)) +
+                     extent_m_ + 1e-9 * (1 + std::abs(x) + std::abs(y));
+    // Whether the reach crosses the column's edges (the cells of the wakes' origins were
+    // rounded, as these edges are: the margin covers both).
+    const double x0 = static_cast<double>(cx) * cell_m_, y0 = static_cast<double>(cy) * cell_m_;
+    const bool x_lo = x - r < x0;
+    const bool x_hi = x + r >= x0 + cell_m_;
+    const bool y_lo = y - r < y0;
+    const bool y_hi = y + r >= y0 + cell_m_;
+    for (std::int64_t dx = -1; dx <= 1; ++dx) {
+      if ((dx < 0 && !x_lo) || (dx > 0 && !x_hi)) continue;
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        if ((dy < 0 && !y_lo) || (dy > 0 && !y_hi)) continue;
+        column(static_cast<std::uint32_t>(base + dy * nx_ + dx), cx + dx, cy + dy);
+      }
+    }
+    return;
+  }
+  for (std::int64_t dx = -1; dx <= 1; ++dx) {
+    for (std::int64_t dy = -1; dy <= 1; ++dy) column(Bucket(cx + dx, cy + dy), cx + dx, cy + dy);
+  }
+}
 
 }  // namespace cfswarm

@@ -295,8 +295,14 @@ void Swarm::ApplyForces(int partition, const TickBuffers& b) {
     const VehiclePhysics& physics = physics_[i];
     const bool wake = physics.downwash();
     if (wake) {
-      physics.WakePoints(truth[i], &wake_p_W);
-      downwash_->Sample(truth[i].p_W, wake_p_W, i, wake_u2);
+      // The wake points only for a drone some wake may reach.
+      downwash_->Sample(
+          truth[i].p_W, i,
+          [&] {
+            physics.WakePoints(truth[i], &wake_p_W);
+            return std::span<const Eigen::Vector3d>(wake_p_W);
+          },
+          wake_u2);
     }
     Eigen::Vector3d f_W, tau_W;
     physics.BodyWrench(truth[i], b.tick, omega_[b.cur][i], wind_W, &f_W, &tau_W, &static_geometry_,

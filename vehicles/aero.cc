@@ -6,13 +6,6 @@
 
 namespace cfswarm {
 
-double GroundEffectRatio(double height_m, double rotor_radius_m, double coefficient,
-                         double min_height_m) {
-  const double h = std::max(height_m, min_height_m);
-  const double x = rotor_radius_m / (4 * h);
-  return 1.0 / (1.0 - coefficient * x * x);
-}
-
 Eigen::Vector3d FoersterDrag(const Eigen::Vector3d& k, double omega_sum,
                              const Eigen::Vector3d& v_air_B) {
   return -omega_sum * k.cwiseProduct(v_air_B);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 
 namespace cfswarm {
 
@@ -40,8 +41,12 @@ struct AeroSwitches {
 };
 
 // T_IGE / T_OGE at rotor height h above a surface (Cheeseman-Bennett), with h >= min_height.
-double GroundEffectRatio(double height_m, double rotor_radius_m, double coefficient,
-                         double min_height_m);
+inline double GroundEffectRatio(double height_m, double rotor_radius_m, double coefficient,
+                                double min_height_m) {
+  const double h = std::max(height_m, min_height_m);
+  const double x = rotor_radius_m / (4 * h);
+  return 1.0 / (1.0 - coefficient * x * x);
+}
 
 // Foerster's drag in the body frame: -diag(k) * omega_sum * v_air_B.
 Eigen::Vector3d FoersterDrag(const Eigen::Vector3d& k, double omega_sum,

@@ -1,5 +1,6 @@
 #include "vehicles/vehicle.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -243,7 +244,11 @@ VehiclePhysics::VehiclePhysics(const VehicleSpec& spec, int physics_rate_hz,
       downwash_(spec.params.aero.downwash && world_aero.downwash),
       rotor_radius_m_(spec.params.rotor_radius_m),
       rotor_area_m2_(std::numbers::pi * spec.params.rotor_radius_m * spec.params.rotor_radius_m),
-      rotor_height_m_(spec.params.rotor_height_m) {}
+      rotor_height_m_(spec.params.rotor_height_m) {
+  for (const Eigen::Vector3d& p_B : rotors_.layout().p_B) {
+    hub_reach_m_ = std::max(hub_reach_m_, p_B.norm());
+  }
+}
 
 void VehiclePhysics::WakePoints(const BodyState& truth,
                                 std::array<Eigen::Vector3d, kWakePoints>* p_W) const {
@@ -263,6 +268,16 @@ std::array<double, 4> VehiclePhysics::GroundEffectGains(const BodyState& truth,
   std::array<double, 4> gain = {1.0, 1.0, 1.0, 1.0};
   if (!ground_effect_ || !geometry) return gain;
   const double reach = aero_.ground_effect_max_height_m;
+  // One test for the whole drone first: every hub is within hub_reach_m_ of the CoG, so a CoG
+  // higher than that (twice, a margin for rounding) above the bound over a square holding every
+  // hub needs none of the per-hub tests below (each of which would then skip its ray too).
+  if (truth.q_WB.coeffs().squaredNorm() < 1.5) {
+    const Eigen::Vector2d c = truth.p_W.head<2>();
+    const Eigen::Vector2d r(2 * hub_reach_m_, 2 * hub_reach_m_);
+    if ((truth.p_W.z() - 2 * hub_reach_m_) - geometry->TopBound(c - r, c + r) > reach) return gain;
+  }
+  std::array<double, 4> hit_distance = {0, 0, 0, 0};
+  std::array<bool, 4> hit_any = {false, false, false, false};
   for (int i = 0; i < 4; ++i) {
     const Eigen::Vector3d hub_W = truth.p_W + truth.q_WB * rotors_.layout().p_B[i];
     // No ray where nothing can be within reach below (a few grid cells,
@@ -271,8 +286,15 @@ std::array<double, 4> VehiclePhysics::GroundEffectGains(const BodyState& truth,
     if (hub_W.z() - geometry->TopBound(xy, xy) > reach) continue;
     const RayHit hit = geometry->CastRay(hub_W, hub_W - Eigen::Vector3d(0, 0, reach));
     if (!hit.hit) continue;
-    gain[i] = GroundEffectRatio(hit.distance_m, rotor_radius_m_, aero_.ground_effect_coefficient,
-                                aero_.ground_effect_min_height_m);
+    hit_distance[i] = hit.distance_m;
+    hit_any[i] = true;
+  }
+  // The ratios after all rays, so that their divisions overlap.
+  for (int i = 0; i < 4; ++i) {
+    if (hit_any[i]) {
+      gain[i] = GroundEffectRatio(hit_distance[i], rotor_radius_m_, aero_.ground_effect_coefficient,
+                                  aero_.ground_effect_min_height_m);
+    }
   }
   return gain;
 }

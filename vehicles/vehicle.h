@@ -94,6 +94,7 @@ class VehiclePhysics {
   double rotor_radius_m_;
   double rotor_area_m2_;  // one rotor's disk
   double rotor_height_m_;
+  double hub_reach_m_ = 0;  // the farthest rotor hub from the CoG
 };
 
 enum class VehicleStatus : std::uint8_t { kOk, kCrashed, kOutOfBounds, kNonFinite };

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <random>
 
 #include "io/param_files.h"
@@ -344,6 +345,113 @@ TEST_CASE("downwash field: the grid gives what all pairs give") {
   CHECK(touched > 10);
 }
 
+TEST_CASE("downwash field: the skips are exact (dense grid and hash give the same bits)") {
+  // Layers of drones in tight grids, slightly tilted and offset, many in others' wakes and many
+  // on the columns' edges: the dense grid (with its block and reach skips) must give exactly the
+  // bits of the hash (which tests every entry of the 3 x 3 columns), and both what all pairs
+  // give. One far-away wake with nothing near spreads the columns too wide for the dense grid.
+  const VehicleSpec spec = ForsterSpec("cf", Eigen::Vector3d::Zero());
+  const VehiclePhysics physics(spec, 1000);
+  const double extent = 0.06;
+  const double cell =
+      MakeWake(spec.params.aero, Eigen::Vector3d::Zero(), 1, 1).MaxHorizontalReach() + 2 * extent;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1), w(1500, 2600);
+  std::vector<BodyState> states;
+  std::vector<Wake> wakes;
+  for (int layer = 0; layer < 4; ++layer) {
+    for (int k = 0; k < 144; ++k) {
+      // Some exactly on a column's edge.
+      const double x = k % 5 == 0 ? cell * (k % 12 - 6) : 0.31 * (k % 12) - 1.7 + 0.05 * u(rng);
+      const double y = 0.27 * (k / 12) - 1.5 + 0.05 * u(rng);
+      BodyState s = Level({x, y, 0.4 + 0.35 * layer + 0.1 * u(rng)});
+      s.q_WB = Eigen::Quaterniond(
+          Eigen::AngleAxisd(0.2 * u(rng), Eigen::Vector3d(u(rng), u(rng), 1).normalized()));
+      states.push_back(s);
+      const double o = k % 9 == 0 ? 0.0 : w(rng);
+      wakes.push_back(physics.MakeWake(s, {o, o, o, o}));
+    }
+  }
+  const int n = static_cast<int>(states.size());
+  DownwashField dense(cell, extent), hashed(cell, extent);
+  dense.Build(wakes);
+  std::vector<Wake> spread = wakes;
+  spread.push_back(physics.MakeWake(Level({5.0e3, -4.0e3, 1.0}), HoverSpeeds(spec.params)));
+  hashed.Build(spread);
+  int touched = 0, several = 0;
+  for (int i = 0; i < n; ++i) {
+    std::array<Eigen::Vector3d, VehiclePhysics::kWakePoints> p_W;
+    std::array<double, VehiclePhysics::kWakePoints> a, b;
+    physics.WakePoints(states[i], &p_W);
+    dense.Sample(states[i].p_W, p_W, i, a);
+    hashed.Sample(states[i].p_W, p_W, i, b);
+    int sources = 0;
+    for (int k = 0; k < n; ++k) sources += k != i && wakes[k].VelocitySquared(p_W[4]) > 0;
+    several += sources > 1;
+    for (int j = 0; j < VehiclePhysics::kWakePoints; ++j) {
+      CHECK(std::memcmp(&a[j], &b[j], sizeof(double)) == 0);
+      double all = 0;
+      for (int k = 0; k < n; ++k) {
+        if (k != i) all += wakes[k].VelocitySquared(p_W[j]);
+      }
+      CHECK(a[j] == doctest::Approx(all).epsilon(1e-12));
+      touched += all > 0;
+    }
+  }
+  MESSAGE(touched << " of " << n * VehiclePhysics::kWakePoints << " points in some wake, "
+                  << several << " drones under more than one");
+  CHECK(touched > 200);
+  CHECK(several > 20);
+}
+
+TEST_CASE("downwash: the wake and the push against their closed forms") {
+  // u^2 = min(2T / (rho pi r_w^2), 2T / (rho A)) exp(-2 r^2 / r_w^2), r_w = b0 + k dz, zero
+  // beyond r = 3 r_w; the push
+  // on a level drone below: 1/2 rho C_r (pi R^2) u^2 at each hub, 1/2 rho C_d A u^2 at the
+  // rotor-plane centre.
+  const Crazyflie2Params p = LoadProfile("crazyflie2_forster");
+  const AeroParams& a = p.aero;
+  const double R = p.rotor_radius_m, A = 4 * std::numbers::pi * R * R;
+  const double T = p.mass_kg * kG;
+  const Wake wake = MakeWake(a, Eigen::Vector3d(0.2, -0.1, 2.0), T, A);
+  auto u2 = [&](double dz, double r) {
+    const double r_w = a.wake_radius_m + a.wake_spread * dz;
+    if (r > Wake::kCutoff * r_w) return 0.0;
+    const double peak = std::min(2 * T / (a.air_density_kgpm3 * std::numbers::pi * r_w * r_w),
+                                 2 * T / (a.air_density_kgpm3 * A));
+    return peak * std::exp(-2 * r * r / (r_w * r_w));
+  };
+  for (double dz : {0.01, 0.1, 0.3, 0.5, 1.0, 1.9}) {
+    for (double r : {0.0, 0.03, 0.1, 0.25}) {
+      const Eigen::Vector3d at(0.2 + r * 0.6, -0.1 - r * 0.8, 2.0 - dz);
+      CHECK(wake.VelocitySquared(at) == doctest::Approx(u2(dz, r)).epsilon(1e-12));
+    }
+  }
+  // (The cap, the fully contracted slipstream, binds only where r_w < 2R: never with this b0.)
+  MESSAGE("u^2 under a hovering drone: 0.3 m " << u2(0.3, 0) << ", 1 m " << u2(1.0, 0)
+                                               << " m^2/s^2");
+  // The push on a level drone 0.3 m below (rotor plane to rotor plane), from the closed form.
+  const double dz = 0.3;
+  const BodyState upper = Level({0, 0, 1.0 + dz});
+  const BodyState lower = Level({0, 0, 1.0});
+  const Push push = DownwashOn(lower, {upper}, {HoverSpeeds(p)});
+  double thrust = 0;
+  for (double w : HoverSpeeds(p)) thrust += p.thrust_constant * w * w;
+  const double T_up = thrust;
+  auto u2_up = [&](double r) {
+    const double r_w = a.wake_radius_m + a.wake_spread * dz;
+    const double peak = std::min(2 * T_up / (a.air_density_kgpm3 * std::numbers::pi * r_w * r_w),
+                                 2 * T_up / (a.air_density_kgpm3 * A));
+    return peak * std::exp(-2 * r * r / (r_w * r_w));
+  };
+  // The hubs of a level drone are arm_length from its axis.
+  const double expected = 4 * 0.5 * a.air_density_kgpm3 * a.rotor_wake_cd * std::numbers::pi * R *
+                              R * u2_up(p.arm_length_m) +
+                          0.5 * a.air_density_kgpm3 * a.body_wake_cda_m2 * u2_up(0.0);
+  CHECK(-push.f_W.z() == doctest::Approx(expected).epsilon(1e-9));
+  CHECK(push.tau_W.norm() < 1e-12);
+}
+
 TEST_CASE(
     "closed loop: a drone 0.3 m under another sags, recovers, and its controller ends up "
     "carrying the model's force; side by side nothing happens") {
@@ -379,9 +487,10 @@ TEST_CASE(
       double thrust = 0;
       for (double w : swarm.rotor_speeds(lower)) thrust += p.thrust_constant * w * w;
       extra_sum += (thrust - p.mass_kg * kG) / kG * 1000;
-      model_sum += -DownwashOn(swarm.state(lower), {swarm.state(upper)}, {swarm.rotor_speeds(upper)})
-                        .f_W.z() /
-                   kG * 1000;
+      model_sum +=
+          -DownwashOn(swarm.state(lower), {swarm.state(upper)}, {swarm.rotor_speeds(upper)})
+               .f_W.z() /
+          kG * 1000;
       ++samples;
     }
   }
