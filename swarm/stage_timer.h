@@ -17,6 +17,7 @@ enum class Stage : int {
   kSetpoint,     // the commander: scripted actions or the external set-point
   kControl,      // rotor speed commands
   kRotors,       // rotor lag: tick k's speeds to tick k + 1's
+  kDownwash,     // the wakes of tick k into the downwash field, before the forces read it
   kForces,       // rotor, drag and external wrenches, applied to the Bullet bodies
   kBulletStep,   // one Bullet step of a partition
   kReadBack,     // the partition's bodies' states into tick k + 1's buffer
@@ -24,7 +25,6 @@ enum class Stage : int {
   kBounds,       // the world's bounds
   kHealth,       // non-finite states
   kRepartition,  // bodies moved between physics partitions
-  kDownwash,     // the wakes of tick k + 1 into the downwash field, for its forces
   kCount
 };
 inline constexpr int kStageCount = static_cast<int>(Stage::kCount);
@@ -32,8 +32,8 @@ inline constexpr int kStageCount = static_cast<int>(Stage::kCount);
 // The stage's name, as the benchmark prints it.
 constexpr const char* ToString(Stage stage) {
   constexpr std::array<const char*, kStageCount> kNames = {
-      "sense",     "estimate", "setpoint", "control", "rotors",      "forces",  "bullet",
-      "read_back", "contacts", "bounds",   "health",  "repartition", "downwash"};
+      "sense",  "estimate",  "setpoint", "control", "rotors", "downwash",   "forces",
+      "bullet", "read_back", "contacts", "bounds",  "health", "repartition"};
   return kNames[static_cast<int>(stage)];
 }
 
@@ -50,8 +50,8 @@ struct StageTimes {
     return sum;
   }
   double stack_cpu_s() const { return Sum(Stage::kSense, Stage::kRotors); }
-  double physics_cpu_s() const { return Sum(Stage::kForces, Stage::kReadBack); }
-  double serial_s() const { return Sum(Stage::kContacts, Stage::kDownwash); }
+  double physics_cpu_s() const { return Sum(Stage::kDownwash, Stage::kReadBack); }
+  double serial_s() const { return Sum(Stage::kContacts, Stage::kRepartition); }
 };
 
 // One thread's accumulators, on cache lines of their own (threads write them during the tick).

@@ -6,6 +6,7 @@
 #include <exception>
 #include <functional>
 #include <stdexcept>
+#include <thread>
 
 namespace cfswarm {
 namespace {
@@ -128,7 +129,6 @@ Swarm::Swarm(SwarmConfig config, int num_threads) : config_(std::move(config)), 
   if (downwash) {
     downwash_ = std::make_unique<DownwashField>(reach_m + 2 * extent_m, extent_m);
     wakes_.resize(n);
-    BuildDownwash();
   }
   num_chunks_ = static_cast<int>((n + chunk_size_ - 1) / chunk_size_);
   stage_clocks_.resize(pool_.size());
@@ -196,21 +196,40 @@ void Swarm::RunTick() {
   const TickBuffers b{clock_.tick, Parity(), Parity() ^ 1};
   next_partition_.store(0, std::memory_order_relaxed);
   next_chunk_.store(0, std::memory_order_relaxed);
+  // With downwash, the forces need tick k's field: the first thread to arrive builds it while the
+  // others start on the vehicle stacks (which never read it), and partitions are claimed only
+  // once it is ready. Without, the physics starts at once.
+  const bool build_field = downwash_ != nullptr;
+  field_claimed_.store(false, std::memory_order_relaxed);
+  field_ready_.store(!build_field, std::memory_order_relaxed);
   auto parallel = [&](int thread) {
     StageClock& clock = stage_clocks_[thread];
-    // Physics: whole partitions while any are left (forces from tick k, one step, tick k + 1)...
-    for (int p = ClaimPartition(); p >= 0; p = ClaimPartition()) {
-      Timed<kTimed>(clock, Stage::kForces, [&] { ApplyForces(p, b); });
-      Timed<kTimed>(clock, Stage::kBulletStep, [&] { StepBullet(p); });
-      Timed<kTimed>(clock, Stage::kReadBack, [&] { ReadBack(p, b); });
+    if (build_field && !field_claimed_.exchange(true, std::memory_order_relaxed)) {
+      Timed<kTimed>(clock, Stage::kDownwash, [&] { BuildDownwash(b); });
+      field_ready_.store(true, std::memory_order_release);
     }
-    // ...then the vehicle stacks, chunk by chunk, each stage over the whole chunk.
-    for (Chunk c; ClaimChunk(&c);) {
-      Timed<kTimed>(clock, Stage::kSense, [&] { Sense(c, b); });
-      Timed<kTimed>(clock, Stage::kEstimate, [&] { Estimate(c, b); });
-      Timed<kTimed>(clock, Stage::kSetpoint, [&] { UpdateSetpoints(c, b); });
-      Timed<kTimed>(clock, Stage::kControl, [&] { Control(c, b); });
-      Timed<kTimed>(clock, Stage::kRotors, [&] { SpinRotors(c, b); });
+    for (;;) {
+      // Physics: whole partitions while any are left (forces from tick k, one step, tick k + 1)...
+      if (field_ready_.load(std::memory_order_acquire)) {
+        if (const int p = ClaimPartition(); p >= 0) {
+          Timed<kTimed>(clock, Stage::kForces, [&] { ApplyForces(p, b); });
+          Timed<kTimed>(clock, Stage::kBulletStep, [&] { StepBullet(p); });
+          Timed<kTimed>(clock, Stage::kReadBack, [&] { ReadBack(p, b); });
+          continue;
+        }
+      }
+      // ...else the vehicle stacks, chunk by chunk, each stage over the whole chunk...
+      if (Chunk c; ClaimChunk(&c)) {
+        Timed<kTimed>(clock, Stage::kSense, [&] { Sense(c, b); });
+        Timed<kTimed>(clock, Stage::kEstimate, [&] { Estimate(c, b); });
+        Timed<kTimed>(clock, Stage::kSetpoint, [&] { UpdateSetpoints(c, b); });
+        Timed<kTimed>(clock, Stage::kControl, [&] { Control(c, b); });
+        Timed<kTimed>(clock, Stage::kRotors, [&] { SpinRotors(c, b); });
+        continue;
+      }
+      // ...and with no chunk left, the partitions still unclaimed, once the field is ready.
+      if (next_partition_.load(std::memory_order_relaxed) >= world_->num_partitions()) return;
+      WaitForField();
     }
   };
   pool_.Run(parallel);
@@ -221,7 +240,15 @@ void Swarm::RunTick() {
   Timed<kTimed>(clock, Stage::kHealth, [&] { CheckHealth(b); });
   ++clock_.tick;
   Timed<kTimed>(clock, Stage::kRepartition, [&] { Repartition(); });
-  Timed<kTimed>(clock, Stage::kDownwash, [&] { BuildDownwash(); });
+}
+
+// Spins (no PAUSE: see swarm/thread_pool.cc), yielding now and then in case the builder's thread
+// was descheduled on a loaded machine. Waits only as long as the field's build takes.
+void Swarm::WaitForField() const {
+  for (int spins = 1; !field_ready_.load(std::memory_order_acquire); ++spins) {
+    std::atomic_signal_fence(std::memory_order_seq_cst);
+    if (spins % 1024 == 0) std::this_thread::yield();
+  }
 }
 
 void Swarm::Step() {
@@ -404,11 +431,11 @@ void Swarm::CheckHealth(const TickBuffers& b) {
   }
 }
 
-// The wakes of the tick about to be stepped (its states and rotor speeds), for its forces.
-void Swarm::BuildDownwash() {
-  if (!downwash_) return;
-  const int cur = Parity();
-  for (int i = 0; i < size(); ++i) wakes_[i] = physics_[i].MakeWake(truth_[cur][i], omega_[cur][i]);
+// The wakes of tick k (its states and rotor speeds), for its forces.
+void Swarm::BuildDownwash(const TickBuffers& b) {
+  const std::vector<BodyState>& truth = truth_[b.cur];
+  const std::vector<RotorSpeeds>& omega = omega_[b.cur];
+  for (int i = 0; i < size(); ++i) wakes_[i] = physics_[i].MakeWake(truth[i], omega[i]);
   downwash_->Build(wakes_);
 }
 

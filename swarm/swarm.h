@@ -118,7 +118,8 @@ class Swarm {
   void EnableStageTiming(bool on) { timing_ = on; }
   // The time spent in each stage since the swarm was built, CPU summed over threads.
   StageTimes times() const;
-  // The downwash field of the current tick; null when no vehicle feels downwash.
+  // The downwash field of the last tick stepped (empty before the first); null when no vehicle
+  // feels downwash.
   const DownwashField* downwash() const { return downwash_.get(); }
   // The configuration; obstacles keep their names, but their shapes live in Bullet only, and the
   // vehicle specs are used up by the vehicles (`vehicles` is empty: read vehicle(i) instead).
@@ -161,7 +162,10 @@ class Swarm {
   void CheckBounds(const TickBuffers& b);
   void CheckHealth(const TickBuffers& b);
   void Repartition();
-  void BuildDownwash();  // from the current tick's states and rotor speeds
+  // The downwash field of tick k, by one thread at the start of the parallel part; the physics
+  // waits for it (WaitForField) when no vehicle stack is left to run meanwhile.
+  void BuildDownwash(const TickBuffers& b);
+  void WaitForField() const;
 
   SwarmConfig config_;
   Clock clock_;
@@ -173,8 +177,9 @@ class Swarm {
   std::array<std::vector<BodyState>, 2> truth_;
   std::array<std::vector<RotorSpeeds>, 2> omega_;
   std::vector<std::uint8_t> non_finite_;  // written by the physics stage
-  // The downwash of the current tick (swarm/aerodynamics.h), when any vehicle feels it; built in
-  // the serial tail for the next tick and read by the physics stage.
+  // The downwash of the tick being stepped (swarm/aerodynamics.h), when any vehicle feels it:
+  // built from tick k's buffers at the start of the parallel part, read by the physics stage once
+  // field_ready_ is set.
   std::unique_ptr<DownwashField> downwash_;
   std::vector<Wake> wakes_;
 
@@ -185,7 +190,9 @@ class Swarm {
   // the inner loops read, so claiming work does not evict them from the other core.
   alignas(64) std::atomic<int> next_chunk_{0};
   alignas(64) std::atomic<int> next_partition_{0};
-  char padding_[64 - sizeof(std::atomic<int>)];
+  alignas(64) std::atomic<bool> field_claimed_{false};
+  alignas(64) std::atomic<bool> field_ready_{false};
+  [[maybe_unused]] char padding_[64 - sizeof(std::atomic<bool>)];
   std::unique_ptr<Partitioner> partitioner_;
   std::vector<int> partition_;  // of each vehicle, as the world has it
   std::vector<int> next_partition_of_;

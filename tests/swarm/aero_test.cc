@@ -704,7 +704,7 @@ TEST_CASE("the world switches effects off; crazyflie2 has them all off") {
   CHECK(!paper.aero.downwash);
 }
 
-TEST_CASE("aero on: bit-identical with 1 and 2 threads") {
+TEST_CASE("aero on: bit-identical with 1, 2 and 3 threads") {
   // 48 drones taking off from the ground in a 0.25 m grid under 16 released in flight above
   // them: ground effect, downwash and drag all at work, two physics partitions.
   std::string text =
@@ -736,9 +736,13 @@ TEST_CASE("aero on: bit-identical with 1 and 2 threads") {
     }
     return out;
   };
-  const std::vector<double> one = run(1), two = run(2);
+  // Three threads on two cores: threads that find no vehicle stack left wait for the downwash
+  // field one of them builds, and the interleavings differ from run to run.
+  const std::vector<double> one = run(1), two = run(2), three = run(3);
   REQUIRE(one.size() == two.size());
+  REQUIRE(one.size() == three.size());
   CHECK(std::memcmp(one.data(), two.data(), one.size() * sizeof(double)) == 0);
+  CHECK(std::memcmp(one.data(), three.data(), one.size() * sizeof(double)) == 0);
 }
 
 }  // namespace cfswarm
