@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 
 namespace cfswarm {
 
@@ -51,12 +53,17 @@ inline double GroundEffectRatio(double height_m, double rotor_radius_m, double c
 }
 
 // Foerster's drag in the body frame: -diag(k) * omega_sum * v_air_B.
-Eigen::Vector3d FoersterDrag(const Eigen::Vector3d& k, double omega_sum,
-                             const Eigen::Vector3d& v_air_B);
+inline Eigen::Vector3d FoersterDrag(const Eigen::Vector3d& k, double omega_sum,
+                                    const Eigen::Vector3d& v_air_B) {
+  return -omega_sum * k.cwiseProduct(v_air_B);
+}
 
 // Momentum theory: the induced velocity of rotors of total disk area A giving thrust T in hover,
 // v_i = sqrt(T / (2 rho A)). Zero for T <= 0.
-double InducedVelocity(double thrust_N, double air_density_kgpm3, double disk_area_m2);
+inline double InducedVelocity(double thrust_N, double air_density_kgpm3, double disk_area_m2) {
+  if (!(thrust_N > 0)) return 0;
+  return std::sqrt(thrust_N / (2 * air_density_kgpm3 * disk_area_m2));
+}
 
 // A drone's wake, as the downwash field stores it: the wake starts at the rotor-plane centre and
 // goes straight down (world -z). Its radius grows linearly, r_w = b0 + k dz; its centreline
@@ -105,8 +112,21 @@ struct Wake {
 
 // The wake of a drone with total thrust T and total rotor disk area A, from the rotor-plane
 // centre origin_W; all zero (no wake) for T <= 0.
-Wake MakeWake(const AeroParams& aero, const Eigen::Vector3d& origin_W, double thrust_N,
-              double disk_area_m2);
+inline Wake MakeWake(const AeroParams& aero, const Eigen::Vector3d& origin_W, double thrust_N,
+                     double disk_area_m2) {
+  Wake wake;
+  wake.origin_W = origin_W;
+  wake.radius_m = aero.wake_radius_m;
+  wake.spread = aero.wake_spread;
+  if (!(thrust_N > 0)) return wake;  // no thrust, no wake: reach 0
+  wake.reach_m = aero.wake_reach_m;
+  wake.taper_m = std::min(aero.wake_taper_m, aero.wake_reach_m);
+  const double rho = aero.air_density_kgpm3;
+  wake.jet_coefficient = 2 * thrust_N / (rho * std::numbers::pi);
+  const double v_i = InducedVelocity(thrust_N, rho, disk_area_m2);
+  wake.max_u2 = 4 * v_i * v_i;
+  return wake;
+}
 
 // The downward force on a disk or body of Cd A in a downward stream of u^2: 1/2 rho Cd A u^2.
 inline double WakeForce(double air_density_kgpm3, double cda_m2, double u2) {

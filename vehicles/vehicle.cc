@@ -253,14 +253,7 @@ VehiclePhysics::VehiclePhysics(const VehicleSpec& spec, int physics_rate_hz,
 void VehiclePhysics::WakePoints(const BodyState& truth,
                                 std::array<Eigen::Vector3d, kWakePoints>* p_W) const {
   for (int i = 0; i < 4; ++i) (*p_W)[i] = truth.p_W + truth.q_WB * rotors_.layout().p_B[i];
-  (*p_W)[4] = truth.p_W + truth.q_WB * Eigen::Vector3d(0, 0, rotor_height_m_);
-}
-
-Wake VehiclePhysics::MakeWake(const BodyState& truth, const RotorSpeeds& omega) const {
-  double thrust = 0;
-  for (double w : omega) thrust += rotors_.Thrust(w);
-  const Eigen::Vector3d origin_W = truth.p_W + truth.q_WB * Eigen::Vector3d(0, 0, rotor_height_m_);
-  return cfswarm::MakeWake(aero_, origin_W, thrust, 4 * rotor_area_m2_);
+  (*p_W)[4] = WakeOrigin(truth);
 }
 
 std::array<double, 4> VehiclePhysics::GroundEffectGains(const BodyState& truth,

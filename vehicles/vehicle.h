@@ -54,8 +54,8 @@ struct VehicleSpec {
 //
 // With the profile's aerodynamics (docs/model.md §12; each effect on only if the profile and the
 // world both have it on): the rotors' thrust in ground effect, from each hub's height above the
-// first surface below it in `geometry`; Foerster's drag; and the downwash of the drones above, given as the wake's u^2 at
-// the points WakePoints names (the swarm's downwash field samples them).
+// first surface below it in `geometry`; Foerster's drag; and the downwash of the drones above,
+// given as the wake's u^2 at the points WakePoints names (the swarm's downwash field samples them).
 class VehiclePhysics {
  public:
   VehiclePhysics(const VehicleSpec& spec, int physics_rate_hz,
@@ -65,8 +65,17 @@ class VehiclePhysics {
   // of its rotor plane, where the wake meets the frame.
   static constexpr int kWakePoints = 5;
   void WakePoints(const BodyState& truth, std::array<Eigen::Vector3d, kWakePoints>* p_W) const;
-  // This vehicle's own wake, from its rotor speeds (no thrust, no wake).
-  Wake MakeWake(const BodyState& truth, const RotorSpeeds& omega) const;
+  // This vehicle's own wake, from its rotor speeds (no thrust, no wake). Inline: the swarm makes
+  // every vehicle's each tick, and the calls' latencies (a square root, a division) then overlap.
+  Wake MakeWake(const BodyState& truth, const RotorSpeeds& omega) const {
+    double thrust = 0;
+    for (double w : omega) thrust += rotors_.Thrust(w);
+    return cfswarm::MakeWake(aero_, WakeOrigin(truth), thrust, 4 * rotor_area_m2_);
+  }
+  // The centre of the rotor plane, where the wake starts.
+  Eigen::Vector3d WakeOrigin(const BodyState& truth) const {
+    return truth.p_W + truth.q_WB * Eigen::Vector3d(0, 0, rotor_height_m_);
+  }
 
   // The wrench to apply during the physics step of tick k, world frame, about the CoG. wake_u2:
   // the downwash's u^2 at the WakePoints, or null for none.
