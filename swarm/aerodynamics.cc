@@ -1,10 +1,58 @@
 #include "swarm/aerodynamics.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
 namespace cfswarm {
+namespace {
+
+// The byte mask of a set of rows: byte j all ones where bit j of `rows` is set.
+constexpr std::array<std::uint64_t, 256> kRowBytes = [] {
+  std::array<std::uint64_t, 256> t{};
+  for (int v = 0; v < 256; ++v) {
+    for (int j = 0; j < 8; ++j) {
+      if (v >> j & 1) t[v] |= std::uint64_t{0xFF} << (8 * j);
+    }
+  }
+  return t;
+}();
+
+}  // namespace
+
+// The footprint into near_ of a wake whose origin has the fine coordinates (tx, ty), as FineX
+// and FineY compute them before the floor. Along each axis it is [floor(t - k), floor(t + k)]
+// clamped, k = footprint_k_: the fine coordinate of any point within the level reach of the
+// origin differs from t by less than k (k has a margin far beyond the rounding of either
+// coordinate). Less than half a column wide (k < 3.25), so at most 2 x 2 columns: the
+// footprint's cells along an axis are a window of bits over its first two columns.
+[[gnu::always_inline]] inline void DownwashField::Footprint(double tx, double ty, Scratch* s) {
+  const double k = footprint_k_;
+  s->fx_lo = FineCell(tx - k, nx_);
+  s->fx_hi = FineCell(tx + k, nx_);
+  s->fy_lo = FineCell(ty - k, ny_);
+  s->fy_hi = FineCell(ty + k, ny_);
+  // The window [lo, hi] of cells from the first column's first cell, as 16 bits.
+  auto window = [](std::int32_t lo, std::int32_t hi) {
+    return ((std::uint32_t{2} << (hi - lo)) - 1) << (lo % kFine);
+  };
+  const std::uint32_t wx = window(s->fx_lo, s->fx_hi), wy = window(s->fy_lo, s->fy_hi);
+  constexpr std::uint64_t kEveryByte = 0x0101010101010101ull;
+  const std::uint64_t x0 = (wx & 0xFF) * kEveryByte, x1 = (wx >> 8 & 0xFF) * kEveryByte;
+  const std::uint64_t y0 = kRowBytes[wy & 0xFF], y1 = kRowBytes[wy >> 8 & 0xFF];
+  // The second column's index stays in the grid (when clamped it gets no cells).
+  const auto nx = static_cast<std::size_t>(nx_);
+  const auto cx0 = static_cast<std::size_t>(s->fx_lo / kFine);
+  const auto cy0 = static_cast<std::size_t>(s->fy_lo / kFine);
+  const std::size_t cx1 = std::min(cx0 + 1, nx - 1);
+  const std::size_t cy1 = std::min(cy0 + 1, static_cast<std::size_t>(ny_ - 1));
+  auto mark = [](Near& n, std::uint64_t cells) { n = {n.one | cells, n.two | (n.one & cells)}; };
+  mark(near_[cy0 * nx + cx0], x0 & y0);
+  mark(near_[cy0 * nx + cx1], x1 & y0);
+  mark(near_[cy1 * nx + cx0], x0 & y1);
+  mark(near_[cy1 * nx + cx1], x1 & y1);
+}
 
 void DownwashField::Build(std::span<const Wake> wakes) {
   // The wakes' columns, and the range they span.
@@ -12,6 +60,7 @@ void DownwashField::Build(std::span<const Wake> wakes) {
   scratch_.resize(n);
   std::int64_t x_lo = 0, x_hi = -1, y_lo = 0, y_hi = -1;
   int count = 0;
+  double coordinate_max = 0;  // of |x| + |y| of an origin
   radius_max_ = spread_max_ = reach_max_ = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const Wake& w = wakes[i];
@@ -20,7 +69,7 @@ void DownwashField::Build(std::span<const Wake> wakes) {
       s.bucket = -1;
       continue;
     }
-    s = {Cell(w.origin_W.x()), Cell(w.origin_W.y()), 0};
+    s = {Cell(w.origin_W.x()), Cell(w.origin_W.y()), 0, 0, 0, 0, 0};
     if (count++ == 0) {
       x_lo = x_hi = s.cx;
       y_lo = y_hi = s.cy;
@@ -30,6 +79,7 @@ void DownwashField::Build(std::span<const Wake> wakes) {
       y_lo = std::min(y_lo, s.cy);
       y_hi = std::max(y_hi, s.cy);
     }
+    coordinate_max = std::max(coordinate_max, std::abs(w.origin_W.x()) + std::abs(w.origin_W.y()));
     radius_max_ = std::max(radius_max_, w.radius_m);
     spread_max_ = std::max(spread_max_, w.spread);
     reach_max_ = std::max(reach_max_, w.reach_m);
@@ -44,6 +94,7 @@ void DownwashField::Build(std::span<const Wake> wakes) {
     start_.assign(capacity_ + 2, 0);
     fill_.assign(capacity_ + 1, 0);
     bounds_.resize(capacity_ + 1);
+    near_.resize(capacity_);
     row_top_.resize(capacity_);
     block_top_.resize(capacity_);
   }
@@ -58,8 +109,22 @@ void DownwashField::Build(std::span<const Wake> wakes) {
     nx_ = static_cast<std::int64_t>(nx);
     ny_ = static_cast<std::int64_t>(ny);
     buckets = static_cast<std::size_t>(nx_ * ny_);
+    fine_x0_ = static_cast<double>(x0_) * cell_m_;
+    fine_y0_ = static_cast<double>(y0_) * cell_m_;
+    // The footprints (see Footprint), if less than half a column wide; else no drone takes the
+    // shortcut of near_.
+    level_dz_ = 2 * extent_m_;
+    const double level_reach =
+        Wake::kCutoff * (radius_max_ + spread_max_ * (level_dz_ + extent_m_)) + extent_m_;
+    footprint_k_ =
+        (level_reach + 1e-9 * (3 + std::abs(fine_x0_) + std::abs(fine_y0_) + coordinate_max)) *
+        fine_per_m_;
+    footprints_ = footprint_k_ < 3.25;  // and not NaN
+    if (!footprints_) level_dz_ = -std::numeric_limits<double>::infinity();
+    std::fill(near_.begin(), near_.begin() + buckets, Near{0, 0});
   } else {
     mask_ = static_cast<std::uint32_t>(hash_buckets - 1);
+    footprints_ = false;
   }
   sentinel_ = static_cast<std::uint32_t>(buckets);
   std::fill(start_.begin(), start_.begin() + buckets + 2, 0);
@@ -75,6 +140,9 @@ void DownwashField::Build(std::span<const Wake> wakes) {
     } else {
       box = {std::min(box.x_lo, o.x()), std::max(box.x_hi, o.x()), std::min(box.y_lo, o.y()),
              std::max(box.y_hi, o.y()), std::min(box.z_lo, o.z()), std::max(box.z_hi, o.z())};
+    }
+    if (footprints_) {
+      Footprint((o.x() - fine_x0_) * fine_per_m_, (o.y() - fine_y0_) * fine_per_m_, &s);
     }
   }
   if (dense_) {

@@ -1,6 +1,8 @@
 // The downwash field of one tick (docs/model.md §12.3): every drone's wake from the tick-k states
 // and rotor speeds, in a uniform horizontal grid of columns, so that a drone looks only at the
-// wakes of the 3 x 3 columns around it, never at all pairs. Built on one thread before the
+// wakes of the 3 x 3 columns around it, never at all pairs; in the dense grid, a drone of a
+// level swarm that no wake reaches learns so from one bit (see `near_`), without reading a wake.
+// Built on one thread before the
 // parallel part of the tick and only read during it (any thread, in a fixed order: the sums are
 // the same for any thread count). No allocation after the first build of a swarm's size.
 #pragma once
@@ -23,7 +25,7 @@ class DownwashField {
   // touch it).
   // extent_m: the farthest point Sample is asked about from its drone's CoG.
   explicit DownwashField(double cell_m = 1.0, double extent_m = 0.1)
-      : cell_m_(cell_m), extent_m_(extent_m) {}
+      : cell_m_(cell_m), extent_m_(extent_m), fine_per_m_(kFine / cell_m) {}
 
   // The wakes of tick k, wakes[i] of vehicle i; a wake without thrust (reach 0) or with a
   // non-finite origin is left out.
@@ -71,11 +73,25 @@ class DownwashField {
     const auto t = static_cast<std::int64_t>(q);
     return t - (static_cast<double>(t) > q);
   }
+  // The dense grid's fine cells: kFine x kFine per column, numbered from the grid's corner along
+  // each axis as floor(t) of the fine coordinate t = (v - corner) * (kFine / cell_m_), clamped
+  // to the grid. Monotone in v (each step rounds monotonically), which is all the tests need: a
+  // fine cell need not lie exactly within the column that Cell gives (fine cell f belongs to
+  // column f / kFine of the dense grid).
+  static constexpr int kFine = 8;
+  static std::int32_t FineCell(double t, std::int64_t columns) {
+    return static_cast<std::int32_t>(
+        std::min(std::max(t, 0.0), static_cast<double>(kFine * columns - 1)));
+  }
+  std::int32_t FineX(double x) const { return FineCell((x - fine_x0_) * fine_per_m_, nx_); }
+  std::int32_t FineY(double y) const { return FineCell((y - fine_y0_) * fine_per_m_, ny_); }
 
   double cell_m_;
   double extent_m_;
+  double fine_per_m_;  // kFine / cell_m_
   bool dense_ = false;
   std::int64_t x0_ = 0, y0_ = 0, nx_ = 0, ny_ = 0;  // the dense grid's first column and size
+  double fine_x0_ = 0, fine_y0_ = 0;                // its corner, m
   std::uint32_t mask_ = 0;                          // the hash's buckets - 1
   std::uint32_t sentinel_ = 0;                      // an empty bucket: the buckets in use
   std::size_t capacity_ = 0;                        // buckets allocated
@@ -86,16 +102,36 @@ class DownwashField {
   std::vector<Entry> entries_;       // grouped by bucket, each bucket in vehicle order
   std::vector<std::int32_t> start_;  // entries of bucket b: [start_[b], start_[b + 1])
   std::vector<Bounds> bounds_;       // per bucket; set for buckets with entries only
-  // Dense grid only: the highest wake origin of the 3 x 3 block of columns around each inner
-  // column (-inf for none), and scratch (of the 3 columns of a row).
+  // Dense grid only. The level reach: the farthest from its origin (sideways, plus extent_m_)
+  // that a wake at most level_dz_ (twice extent_m_) above a drone reaches it, with the field's
+  // widest radius and spread. A wake's footprint: the fine cells within the level reach (plus a
+  // margin for rounding) of its origin, footprint_k_ fine cells each way (see Footprint); when
+  // that is too wide, no footprints and level_dz_ -inf. Per column, one bit per fine cell (bit
+  // fx % kFine + kFine * (fy % kFine)): `one` has the bits of the fine cells in some wake's
+  // footprint, `two` of those in two or more. A drone whose CoG's fine cell is in no footprint
+  // but its own, with no wake of the 3 x 3 columns around higher than level_dz_ above it, is
+  // reached by no wake.
+  bool footprints_ = false;
+  double level_dz_ = 0;
+  double footprint_k_ = 0;
+  struct Near {
+    std::uint64_t one, two;
+  };
+  std::vector<Near> near_;
+  // The highest wake origin of the 3 x 3 block of columns around each inner column (-inf for
+  // none), and scratch (of the 3 columns of a row).
   std::vector<double> block_top_;
   std::vector<double> row_top_;
+  // Per wake: its column and bucket, and (dense grid only; Sample reads the drone's own) its
+  // footprint's fine cells.
   struct Scratch {
     std::int64_t cx, cy;
     std::int32_t bucket;  // -1: left out
+    std::int32_t fx_lo, fx_hi, fy_lo, fy_hi;
   };
-  std::vector<Scratch> scratch_;    // per wake
+  std::vector<Scratch> scratch_;
   std::vector<std::int32_t> fill_;  // per bucket
+  void Footprint(double tx, double ty, Scratch* s);
 };
 
 inline std::uint32_t DownwashField::Bucket(std::int64_t cx, std::int64_t cy) const {
@@ -119,6 +155,29 @@ void DownwashField::Sample(const Eigen::Vector3d& centre_W, int self, Points&& p
   const double x = centre_W.x(), y = centre_W.y(), z = centre_W.z();
   const std::int64_t cx = Cell(x);
   const std::int64_t cy = Cell(y);
+  const std::int64_t ix = cx - x0_, iy = cy - y0_;
+  // Inside the dense grid (away from its margin): none at all if the highest origin of the
+  // 3 x 3 columns around the drone is too low; none if it is at most level_dz_ above the drone
+  // and the CoG's fine cell is in no wake's footprint but the drone's own; else the horizontal
+  // reach r that the highest origin's wake has at the drone's height (plus a margin for
+  // rounding) for the columns below.
+  double r = 0;
+  if (dense_ && ix >= 1 && ix < nx_ - 1 && iy >= 1 && iy < ny_ - 1) {
+    const double dz_top = block_top_[iy * nx_ + ix] - z;
+    if (!(dz_top + extent_m_ > 0)) return;
+    if (dz_top <= level_dz_) {
+      const std::int32_t fx = FineX(x), fy = FineY(y);
+      bool own = false;
+      if (self >= 0 && static_cast<std::size_t>(self) < scratch_.size()) {
+        const Scratch& s = scratch_[self];
+        own = s.bucket >= 0 && fx >= s.fx_lo && fx <= s.fx_hi && fy >= s.fy_lo && fy <= s.fy_hi;
+      }
+      const Near& near = near_[(fy / kFine) * nx_ + fx / kFine];
+      if (((own ? near.two : near.one) >> (fx % kFine + kFine * (fy % kFine)) & 1) == 0) return;
+    }
+    r = Wake::kCutoff * (radius_max_ + spread_max_ * (dz_top + extent_m_)) + extent_m_ +
+        1e-9 * (1 + std::abs(x) + std::abs(y));
+  }
   auto column = [&](std::uint32_t b, std::int64_t col_x, std::int64_t col_y) {
     if (start_[b] == start_[b + 1]) return;
     // The whole bucket out of reach: the tests below for the box of its origins and the widest
@@ -154,17 +213,11 @@ void DownwashField::Sample(const Eigen::Vector3d& centre_W, int self, Points&& p
     }
   };
   // The 3 x 3 columns around the drone's, always in this order (the sums do not depend on which
-  // are skipped). Inside the dense grid (it has a margin of one column): none at all if the
-  // block's highest origin is too low, else only the columns within the horizontal reach that
-  // the highest origin's wake has at the drone's height (plus a margin for rounding): the
-  // entries of the others would fail their horizontal test.
-  const std::int64_t ix = cx - x0_, iy = cy - y0_;
-  if (dense_ && ix >= 1 && ix < nx_ - 1 && iy >= 1 && iy < ny_ - 1) {
+  // are skipped). With the reach r from above (inside the dense grid, which has a margin of one
+  // column): only the columns within r, the entries of the others would fail their horizontal
+  // test.
+  if (r > 0) {
     const std::int64_t base = iy * nx_ + ix;
-    const double dz_top = block_top_[base] - z;
-    if (!(dz_top + extent_m_ > 0)) return;
-    const double r = Wake::kCutoff * (radius_max_ + spread_max_ * (dz_top + extent_m_)) +
-                     extent_m_ + 1e-9 * (1 + std::abs(x) + std::abs(y));
     // Whether the reach crosses the column's edges (the cells of the wakes' origins were
     // rounded, as these edges are: the margin covers both).
     const double x0 = static_cast<double>(cx) * cell_m_, y0 = static_cast<double>(cy) * cell_m_;

@@ -552,6 +552,140 @@ TEST_CASE("downwash field: the skips are exact (dense grid and hash give the sam
   CHECK(several > 20);
 }
 
+namespace {
+
+// Every drone's sample of `field` (built from `wakes`) against the brute-force sum over all
+// other wakes (within the rounding of a sum in another order) and, when given, against the bits
+// of `reference` (built from the same wakes in the field's other mode). Returns the number of
+// points some wake reaches.
+int CheckAgainstAllPairs(const DownwashField& field, const DownwashField* reference,
+                         const VehiclePhysics& physics, const std::vector<BodyState>& states,
+                         const std::vector<Wake>& wakes) {
+  const int n = static_cast<int>(states.size());
+  int touched = 0;
+  for (int i = 0; i < n; ++i) {
+    std::array<Eigen::Vector3d, VehiclePhysics::kWakePoints> p_W;
+    std::array<double, VehiclePhysics::kWakePoints> a, b;
+    physics.WakePoints(states[i], &p_W);
+    field.Sample(states[i].p_W, p_W, i, a);
+    if (reference) reference->Sample(states[i].p_W, p_W, i, b);
+    for (int j = 0; j < VehiclePhysics::kWakePoints; ++j) {
+      double all = 0;
+      int terms = 0;
+      for (int k = 0; k < n; ++k) {
+        if (k == i) continue;
+        const double u2 = wakes[k].VelocitySquared(p_W[j]);
+        all += u2;
+        terms += u2 > 0;
+      }
+      CHECK(std::abs(a[j] - all) <= 1e-15 * std::max(terms, 1) * all);
+      if (reference) CHECK(std::memcmp(&a[j], &b[j], sizeof(double)) == 0);
+      touched += all > 0;
+    }
+  }
+  return touched;
+}
+
+}  // namespace
+
+TEST_CASE("downwash field: the level-swarm shortcut leaves out no wake") {
+  // A drone of a level swarm learns from one bit of the dense grid that no wake reaches it.
+  // Level swarms whose neighbours sit around the wakes' sideways reach (so that some reach their
+  // neighbours and some just miss), tilted, slightly stacked, stacked, far apart, in a tight
+  // grid as the benchmark flies: the dense grid gives what all pairs give, and the bits of the
+  // hash (which takes no shortcut: a far-away wake spreads the columns too wide for the grid).
+  const VehicleSpec spec = ForsterSpec("cf", Eigen::Vector3d::Zero());
+  const VehiclePhysics physics(spec, 1000);
+  const double extent = std::hypot(spec.params.arm_length_m, spec.params.rotor_height_m);
+  const double cell =
+      MakeWake(spec.params.aero, Eigen::Vector3d::Zero(), 1, 1).MaxHorizontalReach() + 2 * extent;
+  const Wake far = physics.MakeWake(Level({4.0e3, 3.0e3, 1.0}), HoverSpeeds(spec.params));
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1, 1), w(1500, 2600);
+  struct Layout {
+    const char* name;
+    int n;
+    double side_m;    // the square the drones are in
+    double height_m;  // their heights' spread above 1 m
+    double tilt_rad;
+    bool grid;  // 0.5 m apart, jittered by 2 mm, instead of at random
+  };
+  const Layout layouts[] = {
+      {"level, dense", 400, 4.0, 0.01, 0.02, false},
+      {"level within a drone's size", 400, 4.0, 0.1, 0.05, false},
+      {"level, tilted", 300, 3.0, 0.02, 0.4, false},
+      {"a little above each other", 300, 3.0, 0.3, 0.1, false},
+      {"stacked", 300, 2.0, 2.0, 0.2, false},
+      {"far apart", 150, 18.0, 0.05, 0.1, false},
+      {"grid as in swarm_1000.yaml", 400, 0.0, 0.0, 0.01, true},
+  };
+  for (const Layout& layout : layouts) {
+    std::vector<BodyState> states;
+    std::vector<Wake> wakes;
+    for (int i = 0; i < layout.n; ++i) {
+      BodyState s;
+      if (layout.grid) {
+        s = Level({0.5 * (i % 20) + 0.002 * u(rng), 0.5 * (i / 20) + 0.002 * u(rng),
+                   1.0 + 0.002 * u(rng)});
+      } else {
+        s = Level({0.5 * layout.side_m * u(rng), 0.5 * layout.side_m * u(rng),
+                   1.0 + 0.5 * layout.height_m * (1 + u(rng))});
+      }
+      s.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(
+          layout.tilt_rad * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()));
+      states.push_back(s);
+      const double o = i % 11 == 0 ? 0.0 : w(rng);  // some with motors off
+      wakes.push_back(physics.MakeWake(s, {o, o, o, o}));
+    }
+    DownwashField dense(cell, extent), hashed(cell, extent);
+    dense.Build(wakes);
+    std::vector<Wake> spread = wakes;
+    spread.push_back(far);
+    hashed.Build(spread);
+    const int touched = CheckAgainstAllPairs(dense, &hashed, physics, states, wakes);
+    MESSAGE(std::string(layout.name)
+            << ": " << touched << " of " << layout.n * VehiclePhysics::kWakePoints
+            << " points in some wake");
+    if (!layout.grid) CHECK(touched > 0);
+  }
+}
+
+TEST_CASE("downwash field: a swarm that shrinks and grows between builds") {
+  // One field built again and again for swarms of other sizes and places gives what a new field
+  // gives, bit for bit, and what all pairs give.
+  const VehicleSpec spec = ForsterSpec("cf", Eigen::Vector3d::Zero());
+  const VehiclePhysics physics(spec, 1000);
+  const double extent = std::hypot(spec.params.arm_length_m, spec.params.rotor_height_m);
+  const double cell =
+      MakeWake(spec.params.aero, Eigen::Vector3d::Zero(), 1, 1).MaxHorizontalReach() + 2 * extent;
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(-1, 1), w(1500, 2600);
+  DownwashField reused(cell, extent);
+  int touched = 0;
+  for (const int n : {400, 30, 1000, 1, 0, 400, 120}) {
+    const double side = 0.12 * std::sqrt(static_cast<double>(n)) + 0.5;
+    const Eigen::Vector3d offset(20 * u(rng), 20 * u(rng), 0);
+    std::vector<BodyState> states;
+    std::vector<Wake> wakes;
+    for (int i = 0; i < n; ++i) {
+      BodyState s = Level(offset + Eigen::Vector3d(side * u(rng), side * u(rng),
+                                                   1.0 + (i % 3 == 0 ? 0.4 : 0.05) * (1 + u(rng))));
+      s.q_WB = Eigen::Quaterniond(
+          Eigen::AngleAxisd(0.1 * u(rng), Eigen::Vector3d(u(rng), u(rng), 1).normalized()));
+      states.push_back(s);
+      const double o = w(rng);
+      wakes.push_back(physics.MakeWake(s, {o, o, o, o}));
+    }
+    reused.Build(wakes);
+    DownwashField fresh(cell, extent);
+    fresh.Build(wakes);
+    CHECK(reused.sources() == n);
+    touched += CheckAgainstAllPairs(reused, &fresh, physics, states, wakes);
+  }
+  MESSAGE(touched << " points in some wake over all builds");
+  CHECK(touched > 100);
+}
+
 TEST_CASE("downwash: the wake and the push against their closed forms") {
   // u^2 = min(2T / (rho pi r_w^2), 2T / (rho A)) exp(-2 r^2 / r_w^2), r_w = b0 + k dz, zero
   // beyond r = 3 r_w; the push
