@@ -608,25 +608,38 @@ TEST_CASE("downwash field: the level-swarm shortcut leaves out no wake") {
     double side_m;    // the square the drones are in
     double height_m;  // their heights' spread above 1 m
     double tilt_rad;
-    bool grid;  // 0.5 m apart, jittered by 2 mm, instead of at random
+    // Instead of at random in the square: 0 at random; 1 in a grid 0.5 m apart, jittered by
+    // 2 mm; 2 in pairs 1.5 m apart, each drone's partner 0.1 to 0.4 m away (around the reach).
+    int arrangement;
   };
   const Layout layouts[] = {
-      {"level, dense", 400, 4.0, 0.01, 0.02, false},
-      {"level within a drone's size", 400, 4.0, 0.1, 0.05, false},
-      {"level, tilted", 300, 3.0, 0.02, 0.4, false},
-      {"a little above each other", 300, 3.0, 0.3, 0.1, false},
-      {"stacked", 300, 2.0, 2.0, 0.2, false},
-      {"far apart", 150, 18.0, 0.05, 0.1, false},
-      {"grid as in swarm_1000.yaml", 400, 0.0, 0.0, 0.01, true},
+      {"level pairs", 400, 0.0, 0.06, 0.02, 2},
+      {"level pairs, tilted", 400, 0.0, 0.03, 0.4, 2},
+      {"level, dense", 400, 4.0, 0.01, 0.02, 0},
+      {"level within a drone's size", 400, 4.0, 0.1, 0.05, 0},
+      {"level, tilted", 300, 3.0, 0.02, 0.4, 0},
+      {"a little above each other", 300, 3.0, 0.3, 0.1, 0},
+      {"stacked", 300, 2.0, 2.0, 0.2, 0},
+      {"far apart", 150, 18.0, 0.05, 0.1, 0},
+      {"grid as in swarm_1000.yaml", 400, 0.0, 0.0, 0.01, 1},
   };
   for (const Layout& layout : layouts) {
     std::vector<BodyState> states;
     std::vector<Wake> wakes;
     for (int i = 0; i < layout.n; ++i) {
       BodyState s;
-      if (layout.grid) {
+      if (layout.arrangement == 1) {
         s = Level({0.5 * (i % 20) + 0.002 * u(rng), 0.5 * (i / 20) + 0.002 * u(rng),
                    1.0 + 0.002 * u(rng)});
+      } else if (layout.arrangement == 2) {
+        const int pair = i / 2;
+        Eigen::Vector3d p(1.5 * (pair % 15), 1.5 * (pair / 15), 1.0);
+        if (i % 2 == 1) {
+          const double d = 0.25 + 0.15 * u(rng), a = 3.2 * u(rng);
+          p += Eigen::Vector3d(d * std::cos(a), d * std::sin(a),
+                               0.5 * layout.height_m * (1 + u(rng)));
+        }
+        s = Level(p);
       } else {
         s = Level({0.5 * layout.side_m * u(rng), 0.5 * layout.side_m * u(rng),
                    1.0 + 0.5 * layout.height_m * (1 + u(rng))});
@@ -646,7 +659,7 @@ TEST_CASE("downwash field: the level-swarm shortcut leaves out no wake") {
     MESSAGE(std::string(layout.name)
             << ": " << touched << " of " << layout.n * VehiclePhysics::kWakePoints
             << " points in some wake");
-    if (!layout.grid) CHECK(touched > 0);
+    if (layout.arrangement != 1) CHECK(touched > 0);
   }
 }
 
