@@ -5,6 +5,7 @@
 #include <cmath>
 #include <exception>
 #include <functional>
+#include <map>
 #include <stdexcept>
 #include <thread>
 
@@ -129,6 +130,15 @@ Swarm::Swarm(SwarmConfig config, int num_threads) : config_(std::move(config)), 
   if (downwash) {
     downwash_ = std::make_unique<DownwashField>(reach_m + 2 * extent_m, extent_m);
     wakes_.resize(n);
+    // The distinct wake sources, and each vehicle's.
+    std::map<WakeSource, std::uint32_t> index;
+    wake_source_of_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto [it, added] = index.try_emplace(physics_[i].wake_source(),
+                                                 static_cast<std::uint32_t>(wake_sources_.size()));
+      if (added) wake_sources_.push_back(it->first);
+      wake_source_of_[i] = it->second;
+    }
   }
   num_chunks_ = static_cast<int>((n + chunk_size_ - 1) / chunk_size_);
   stage_clocks_.resize(pool_.size());
@@ -435,7 +445,9 @@ void Swarm::CheckHealth(const TickBuffers& b) {
 void Swarm::BuildDownwash(const TickBuffers& b) {
   const std::vector<BodyState>& truth = truth_[b.cur];
   const std::vector<RotorSpeeds>& omega = omega_[b.cur];
-  for (int i = 0; i < size(); ++i) wakes_[i] = physics_[i].MakeWake(truth[i], omega[i]);
+  for (int i = 0; i < size(); ++i) {
+    wakes_[i] = wake_sources_[wake_source_of_[i]].Make(truth[i], omega[i]);
+  }
   downwash_->Build(wakes_);
 }
 

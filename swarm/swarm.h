@@ -182,6 +182,8 @@ class Swarm {
   // field_ready_ is set.
   std::unique_ptr<DownwashField> downwash_;
   std::vector<Wake> wakes_;
+  std::vector<WakeSource> wake_sources_;       // the distinct ones (vehicles/vehicle.h)
+  std::vector<std::uint32_t> wake_source_of_;  // per vehicle
 
   ThreadPool pool_;
   int chunk_size_ = 32;

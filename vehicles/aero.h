@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <compare>
 #include <numbers>
 
 namespace cfswarm {
@@ -110,22 +111,40 @@ struct Wake {
   static double ExpMinus(double x);
 };
 
+// The constants of a wake (the profile's aero keys that MakeWake reads).
+struct WakeConstants {
+  double air_density_kgpm3 = 0;
+  double radius_m = 0;  // b0
+  double spread = 0;    // k
+  double reach_m = 0;
+  double taper_m = 0;
+  static WakeConstants Of(const AeroParams& aero) {
+    return {aero.air_density_kgpm3, aero.wake_radius_m, aero.wake_spread, aero.wake_reach_m,
+            aero.wake_taper_m};
+  }
+  auto operator<=>(const WakeConstants&) const = default;
+};
+
 // The wake of a drone with total thrust T and total rotor disk area A, from the rotor-plane
 // centre origin_W; all zero (no wake) for T <= 0.
-inline Wake MakeWake(const AeroParams& aero, const Eigen::Vector3d& origin_W, double thrust_N,
-                     double disk_area_m2) {
+inline Wake MakeWake(const WakeConstants& constants, const Eigen::Vector3d& origin_W,
+                     double thrust_N, double disk_area_m2) {
   Wake wake;
   wake.origin_W = origin_W;
-  wake.radius_m = aero.wake_radius_m;
-  wake.spread = aero.wake_spread;
+  wake.radius_m = constants.radius_m;
+  wake.spread = constants.spread;
   if (!(thrust_N > 0)) return wake;  // no thrust, no wake: reach 0
-  wake.reach_m = aero.wake_reach_m;
-  wake.taper_m = std::min(aero.wake_taper_m, aero.wake_reach_m);
-  const double rho = aero.air_density_kgpm3;
+  wake.reach_m = constants.reach_m;
+  wake.taper_m = std::min(constants.taper_m, constants.reach_m);
+  const double rho = constants.air_density_kgpm3;
   wake.jet_coefficient = 2 * thrust_N / (rho * std::numbers::pi);
   const double v_i = InducedVelocity(thrust_N, rho, disk_area_m2);
   wake.max_u2 = 4 * v_i * v_i;
   return wake;
+}
+inline Wake MakeWake(const AeroParams& aero, const Eigen::Vector3d& origin_W, double thrust_N,
+                     double disk_area_m2) {
+  return MakeWake(WakeConstants::Of(aero), origin_W, thrust_N, disk_area_m2);
 }
 
 // The downward force on a disk or body of Cd A in a downward stream of u^2: 1/2 rho Cd A u^2.

@@ -34,7 +34,11 @@ class RotorModel {
   Wrench Forces(const RotorSpeeds& omega, const Eigen::Vector3d& v_air_B,
                 const Eigen::Vector3d& w_B, const std::array<double, 4>& thrust_gain) const;
   // C_T w^2: one rotor's thrust out of ground effect.
-  double Thrust(double omega) const { return thrust_constant_ * omega * omega; }
+  double Thrust(double omega) const { return Thrust(thrust_constant_, omega); }
+  static double Thrust(double thrust_constant, double omega) {
+    return thrust_constant * omega * omega;
+  }
+  double thrust_constant() const { return thrust_constant_; }
 
   // One lag step: omega <- alpha omega + (1 - alpha) u, alpha by the direction of the change.
   // The command is clamped to [0, max rotor speed].

@@ -244,7 +244,9 @@ VehiclePhysics::VehiclePhysics(const VehicleSpec& spec, int physics_rate_hz,
       downwash_(spec.params.aero.downwash && world_aero.downwash),
       rotor_radius_m_(spec.params.rotor_radius_m),
       rotor_area_m2_(std::numbers::pi * spec.params.rotor_radius_m * spec.params.rotor_radius_m),
-      rotor_height_m_(spec.params.rotor_height_m) {
+      rotor_height_m_(spec.params.rotor_height_m),
+      wake_source_{WakeConstants::Of(aero_), rotors_.thrust_constant(), rotor_height_m_,
+                   4 * rotor_area_m2_} {
   for (const Eigen::Vector3d& p_B : rotors_.layout().p_B) {
     hub_reach_m_ = std::max(hub_reach_m_, p_B.norm());
   }
@@ -253,7 +255,7 @@ VehiclePhysics::VehiclePhysics(const VehicleSpec& spec, int physics_rate_hz,
 void VehiclePhysics::WakePoints(const BodyState& truth,
                                 std::array<Eigen::Vector3d, kWakePoints>* p_W) const {
   for (int i = 0; i < 4; ++i) (*p_W)[i] = truth.p_W + truth.q_WB * rotors_.layout().p_B[i];
-  (*p_W)[4] = WakeOrigin(truth);
+  (*p_W)[4] = wake_source_.Origin(truth);
 }
 
 std::array<double, 4> VehiclePhysics::GroundEffectGains(const BodyState& truth,

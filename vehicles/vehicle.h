@@ -48,6 +48,29 @@ struct VehicleSpec {
   std::vector<Disturbance> disturbances;
 };
 
+// What a vehicle's wake is made of besides its state and rotor speeds: plain data, one cache line.
+// The swarm makes every vehicle's wake each tick from a table of these, one per distinct value
+// (one for a swarm of one profile), instead of reading each vehicle's VehiclePhysics: at 10,000
+// drones that pass was bound by memory traffic.
+struct WakeSource {
+  WakeConstants constants;
+  double thrust_constant = 0;  // C_T of each rotor
+  double rotor_height_m = 0;   // the rotor plane above the CoG
+  double disk_area_m2 = 0;     // the four rotors' disks
+
+  // The centre of the rotor plane, where the wake starts.
+  Eigen::Vector3d Origin(const BodyState& truth) const {
+    return truth.p_W + truth.q_WB * Eigen::Vector3d(0, 0, rotor_height_m);
+  }
+  // The wake, from the rotors' total thrust out of ground effect (no thrust, no wake).
+  Wake Make(const BodyState& truth, const RotorSpeeds& omega) const {
+    double thrust = 0;
+    for (double w : omega) thrust += RotorModel::Thrust(thrust_constant, w);
+    return MakeWake(constants, Origin(truth), thrust, disk_area_m2);
+  }
+  auto operator<=>(const WakeSource&) const = default;
+};
+
 // What acts on a vehicle's body during the physics step: its rotors (from their speeds and the air
 // velocity) and any scheduled disturbance. Kept apart from the on-board stack because the physics
 // thread reads it while other threads update the stacks: sharing cache lines would stall both.
@@ -65,17 +88,11 @@ class VehiclePhysics {
   // of its rotor plane, where the wake meets the frame.
   static constexpr int kWakePoints = 5;
   void WakePoints(const BodyState& truth, std::array<Eigen::Vector3d, kWakePoints>* p_W) const;
-  // This vehicle's own wake, from its rotor speeds (no thrust, no wake). Inline: the swarm makes
-  // every vehicle's each tick, and the calls' latencies (a square root, a division) then overlap.
+  // This vehicle's own wake, from its rotor speeds (no thrust, no wake).
   Wake MakeWake(const BodyState& truth, const RotorSpeeds& omega) const {
-    double thrust = 0;
-    for (double w : omega) thrust += rotors_.Thrust(w);
-    return cfswarm::MakeWake(aero_, WakeOrigin(truth), thrust, 4 * rotor_area_m2_);
+    return wake_source_.Make(truth, omega);
   }
-  // The centre of the rotor plane, where the wake starts.
-  Eigen::Vector3d WakeOrigin(const BodyState& truth) const {
-    return truth.p_W + truth.q_WB * Eigen::Vector3d(0, 0, rotor_height_m_);
-  }
+  const WakeSource& wake_source() const { return wake_source_; }
 
   // The wrench to apply during the physics step of tick k, world frame, about the CoG. wake_u2:
   // the downwash's u^2 at the WakePoints, or null for none.
@@ -104,6 +121,7 @@ class VehiclePhysics {
   double rotor_area_m2_;  // one rotor's disk
   double rotor_height_m_;
   double hub_reach_m_ = 0;  // the farthest rotor hub from the CoG
+  WakeSource wake_source_;
 };
 
 enum class VehicleStatus : std::uint8_t { kOk, kCrashed, kOutOfBounds, kNonFinite };

@@ -893,3 +893,58 @@ TEST_CASE("aero on: bit-identical with 1, 2 and 3 threads") {
 }
 
 }  // namespace cfswarm
+
+namespace cfswarm {
+
+TEST_CASE("downwash: the swarm's field holds each vehicle's own wake (mixed profiles)") {
+  // Four drones stacked in pairs, two with a heavier rotor (thrust constant) and a higher rotor
+  // plane than the others: the swarm makes the wakes from a table of distinct wake sources, so
+  // each vehicle must get its own. After a step, the field holds the wakes of the tick just
+  // stepped (its states and rotor speeds, recorded before it).
+  const std::string text =
+      "vehicles:\n"
+      "  - {id: a1, profile: crazyflie2_forster, controller: pid, spawn: [0, 0, 1.0],"
+      " setpoints: [{t: 0, pos: [0, 0, 1.0]}]}\n"
+      "  - {id: a2, profile: crazyflie2_forster, controller: pid, spawn: [0, 0, 1.4],"
+      " setpoints: [{t: 0, pos: [0, 0, 1.4]}]}\n"
+      "  - {id: b1, profile: crazyflie2_forster, controller: pid, spawn: [3, 0, 1.0],"
+      " params: {thrust_constant: 2.0e-8, rotor_height: 0.03},"
+      " setpoints: [{t: 0, pos: [3, 0, 1.0]}]}\n"
+      "  - {id: b2, profile: crazyflie2_forster, controller: pid, spawn: [3, 0, 1.4],"
+      " params: {thrust_constant: 2.0e-8, rotor_height: 0.03},"
+      " setpoints: [{t: 0, pos: [3, 0, 1.4]}]}\n";
+  Scenario scenario = ScenarioFromText("sources", text);
+  std::vector<VehiclePhysics> physics;
+  for (const VehicleSpec& spec : scenario.swarm.vehicles) physics.emplace_back(spec, 1000);
+  std::vector<std::string> ids;
+  for (const VehicleSpec& spec : scenario.swarm.vehicles) ids.push_back(spec.id);
+  CHECK(!(physics[0].wake_source() == physics[2].wake_source()));
+  Swarm swarm(scenario.swarm, 1);
+  for (int k = 0; k < 200; ++k) swarm.Step();
+  std::vector<Wake> expected(ids.size());
+  for (std::size_t j = 0; j < ids.size(); ++j) {
+    const int i = swarm.IndexOf(ids[j]);
+    expected[j] = physics[j].MakeWake(swarm.state(i), swarm.rotor_speeds(i));
+    REQUIRE(expected[j].reach_m > 0);
+  }
+  swarm.Step();
+  REQUIRE(swarm.downwash() != nullptr);
+  // Points under each upper drone, sampled for no vehicle (self -1): the field's sum against each
+  // vehicle's own wake, summed in the field's order (the two columns are far apart: one wake per
+  // point).
+  int reached = 0;
+  for (const double x : {0.0, 0.02, 3.0, 3.03}) {
+    for (const double z : {1.1, 1.2, 1.3, 1.35}) {
+      const Eigen::Vector3d p(x, 0.01, z);
+      std::array<double, 1> u2{};
+      swarm.downwash()->Sample(p, std::span<const Eigen::Vector3d>(&p, 1), -1, u2);
+      double sum = 0;
+      for (const Wake& w : expected) sum += w.VelocitySquared(p);
+      CHECK(u2[0] == sum);
+      reached += sum > 0;
+    }
+  }
+  CHECK(reached == 16);
+}
+
+}  // namespace cfswarm
