@@ -2,8 +2,8 @@
 // and rotor speeds, in a uniform horizontal grid of columns, so that a drone looks only at the
 // wakes of the 3 x 3 columns around it, never at all pairs; in the dense grid, a drone of a
 // level swarm that no wake reaches learns so from one bit (see `near_`), without reading a wake.
-// Built on one thread before the parallel part of the tick and only read during it (any thread,
-// in a fixed order: the sums are the same for any thread count). No allocation after the first
+// Built by one thread at the start of the tick's parallel part, before any force reads it, and
+// then only read (by any thread, in a fixed order: the sums are the same for any thread count). No allocation after the first
 // build of a swarm's size.
 #pragma once
 
