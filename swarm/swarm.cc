@@ -190,11 +190,14 @@ std::string Swarm::BodyName(int body) const {
   return vehicles_[body]->id();
 }
 
+// The vehicles are in NaturalLess order of their ids (a strict order: no two distinct ids are
+// equivalent), so a binary search finds one.
 int Swarm::IndexOf(const std::string& id) const {
-  for (int i = 0; i < size(); ++i) {
-    if (vehicles_[i]->id() == id) return i;
-  }
-  return -1;
+  const auto it = std::lower_bound(vehicles_.begin(), vehicles_.end(), id,
+                                   [](const std::unique_ptr<Vehicle>& v, const std::string& key) {
+                                     return NaturalLess(v->id(), key);
+                                   });
+  return it != vehicles_.end() && (*it)->id() == id ? static_cast<int>(it - vehicles_.begin()) : -1;
 }
 
 // The tick as a table of contents. Tick k's state is in the [k & 1] halves of the double buffers;

@@ -77,8 +77,14 @@ TEST_CASE("vehicles are ordered by id in natural order") {
   CHECK(NaturalLess("cf1", "cf01x"));
   Scenario scenario = test::Load("swarm_hover.yaml");
   Swarm swarm(scenario.swarm, 1);
-  for (int i = 0; i < swarm.size(); ++i)
+  for (int i = 0; i < swarm.size(); ++i) {
     CHECK(swarm.vehicle(i).id() == "cf" + std::to_string(i + 1));
+    CHECK(swarm.IndexOf("cf" + std::to_string(i + 1)) == i);
+  }
+  // Ids that are not there, between, before and after the ones that are.
+  for (const char* id : {"cf01", "cf0", "cf", "", "cf1x", "a", "zz", "cf1000"}) {
+    CHECK(swarm.IndexOf(id) == -1);
+  }
 }
 
 VehicleSpec Idle(const std::string& id, const Eigen::Vector3d& p_W) {
