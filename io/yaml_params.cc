@@ -6,7 +6,6 @@
 #include <fstream>
 #include <set>
 #include <sstream>
-#include <vector>
 
 #include <yaml-cpp/eventhandler.h>
 
