@@ -8,6 +8,18 @@
 
 namespace cfswarm {
 
+// The z component of q * v, computed as Eigen's quaternion-vector product computes it (uv = 2 q.vec
+// x v; v + w uv + q.vec x uv), so it equals (q * v).z() bit for bit, for a third of the work.
+inline double RotatedZ(const Eigen::Quaterniond& q, const Eigen::Vector3d& v) {
+  double uvx = q.y() * v.z() - q.z() * v.y();
+  double uvy = q.z() * v.x() - q.x() * v.z();
+  double uvz = q.x() * v.y() - q.y() * v.x();
+  uvx += uvx;
+  uvy += uvy;
+  uvz += uvz;
+  return (v.z() + q.w() * uvz) + (q.x() * uvy - q.y() * uvx);
+}
+
 // Roll, pitch, yaw (rad) of q_WB.
 inline Eigen::Vector3d EulerZyx(const Eigen::Quaterniond& q) {
   const double w = q.w(), x = q.x(), y = q.y(), z = q.z();

@@ -61,13 +61,25 @@ class StaticRayCaster {
   // and one subtraction. Thread-safe, allocation-free.
   double HeightBelow(const Eigen::Vector3d& p_W, double max_m) const {
     if (!(max_m >= 0.0)) return std::numeric_limits<double>::infinity();
-    // The ground slab's top is z = 0 (a coordinate that is not a number fails every test here).
     double best = std::numeric_limits<double>::infinity();
-    if (ground_ && std::abs(p_W.x()) <= kGroundHalfSize && std::abs(p_W.y()) <= kGroundHalfSize &&
-        p_W.z() >= -1.0 && p_W.z() <= max_m) {
-      best = std::max(p_W.z(), 0.0);
+    if (ground_ && std::abs(p_W.x()) <= kGroundHalfSize && std::abs(p_W.y()) <= kGroundHalfSize) {
+      best = GroundHeightBelow(p_W.z(), max_m);
     }
     return nodes_.empty() ? best : ObstacleHeightBelow(p_W, max_m, best);
+  }
+  // HeightBelow of a point over the ground slab at height z, with no obstacle anywhere: the
+  // slab's top is z = 0 (a coordinate that is not a number fails every test here).
+  static double GroundHeightBelow(double z, double max_m) {
+    if (!(max_m >= 0.0) || !(z >= -1.0 && z <= max_m)) {
+      return std::numeric_limits<double>::infinity();
+    }
+    return std::max(z, 0.0);
+  }
+  // True if there are no obstacles and every point within `radius` of p_W sideways is over the
+  // ground slab: HeightBelow of such a point is GroundHeightBelow of its height.
+  bool OnlyGroundNear(const Eigen::Vector3d& p_W, double radius) const {
+    return ground_ && nodes_.empty() && std::abs(p_W.x()) + radius <= kGroundHalfSize &&
+           std::abs(p_W.y()) + radius <= kGroundHalfSize;
   }
   // Whether p_W lies inside an obstacle's shape (not the ground). Thread-safe.
   bool Inside(const Eigen::Vector3d& p_W) const;

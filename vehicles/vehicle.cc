@@ -272,9 +272,20 @@ std::array<double, 4> VehiclePhysics::GroundEffectGains(const BodyState& truth,
     if ((truth.p_W.z() - 2 * hub_reach_m_) - geometry->TopBound(c - r, c + r) > reach) return gain;
   }
   // Each hub's height above the first surface straight below it (+inf: none within reach).
+  // Over the bare ground (no obstacles anywhere) only the hubs' heights count: their z alone
+  // (RotatedZ is the z of the full rotation, bit for bit). A quaternion of squared norm below 1.5
+  // moves a hub at most 1.5 hub_reach_m_ sideways from the CoG.
   std::array<double, 4> height;
-  for (int i = 0; i < 4; ++i) {
-    height[i] = geometry->HeightBelow(truth.p_W + truth.q_WB * rotors_.layout().p_B[i], reach);
+  if (truth.q_WB.coeffs().squaredNorm() < 1.5 &&
+      geometry->OnlyGroundNear(truth.p_W, 2 * hub_reach_m_)) {
+    for (int i = 0; i < 4; ++i) {
+      height[i] = StaticRayCaster::GroundHeightBelow(
+          truth.p_W.z() + RotatedZ(truth.q_WB, rotors_.layout().p_B[i]), reach);
+    }
+  } else {
+    for (int i = 0; i < 4; ++i) {
+      height[i] = geometry->HeightBelow(truth.p_W + truth.q_WB * rotors_.layout().p_B[i], reach);
+    }
   }
   // The ratios after all heights, so that their divisions overlap.
   for (int i = 0; i < 4; ++i) {

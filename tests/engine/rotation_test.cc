@@ -3,6 +3,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstring>
+#include <random>
 
 namespace cfswarm {
 namespace {
@@ -61,4 +63,22 @@ TEST_CASE("WrapPi maps any angle onto the half-open interval from -pi to pi") {
 }
 
 }  // namespace
+}  // namespace cfswarm
+
+namespace cfswarm {
+
+TEST_CASE("RotatedZ is the z component of Eigen's q * v, bit for bit") {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.5, 1.5), len(-0.2, 0.2);
+  for (int k = 0; k < 100000; ++k) {
+    // Unit and not quite unit quaternions, vectors of a drone's size and larger.
+    Eigen::Quaterniond q(u(rng), u(rng), u(rng), u(rng));
+    if (k % 2 == 0) q.normalize();
+    const Eigen::Vector3d v = k % 3 == 0 ? Eigen::Vector3d(u(rng), u(rng), u(rng))
+                                         : Eigen::Vector3d(len(rng), len(rng), len(rng));
+    const double full = (q * v).z(), z = RotatedZ(q, v);
+    REQUIRE(std::memcmp(&full, &z, sizeof z) == 0);
+  }
+}
+
 }  // namespace cfswarm

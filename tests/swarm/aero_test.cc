@@ -13,6 +13,7 @@
 #include <random>
 #include <sstream>
 
+#include "engine/rotation.h"
 #include "io/param_files.h"
 #include "io/scenario.h"
 #include "swarm/aerodynamics.h"
@@ -945,6 +946,39 @@ TEST_CASE("downwash: the swarm's field holds each vehicle's own wake (mixed prof
     }
   }
   CHECK(reached == 16);
+}
+
+}  // namespace cfswarm
+
+namespace cfswarm {
+
+TEST_CASE(
+    "ground effect over the bare ground: the hubs' heights alone give the general path's bits") {
+  // Over the bare ground the gains take each hub's height from its z alone; with an obstacle far
+  // away the general path (each hub's full position, HeightBelow) runs instead. Both must give the
+  // same bits for tilted drones near the ground, anywhere over the slab.
+  const VehicleSpec spec = ForsterSpec("cf1", Eigen::Vector3d::Zero());
+  const VehiclePhysics physics(spec, 1000);
+  const StaticRayCaster bare(true);
+  StaticRayCaster with_far_box(true);
+  StaticShape box;
+  box.center_W = {500.0, 500.0, 1.0};
+  box.size_m = {1.0, 1.0, 2.0};
+  with_far_box.Add({box}, 0);
+  with_far_box.Build();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> xy(-50, 50), z(-0.02, 0.6), tilt(-0.6, 0.6);
+  int in_effect = 0;
+  for (int k = 0; k < 20000; ++k) {
+    BodyState s = Level({xy(rng), xy(rng), z(rng)});
+    s.q_WB = FromEulerZyx(tilt(rng), tilt(rng), 3 * tilt(rng));
+    const std::array<double, 4> fast = physics.GroundEffectGains(s, &bare);
+    const std::array<double, 4> general = physics.GroundEffectGains(s, &with_far_box);
+    REQUIRE(std::memcmp(fast.data(), general.data(), sizeof fast) == 0);
+    in_effect += fast[0] > 1.0;
+  }
+  MESSAGE(in_effect << " of 20000 states with rotor 0 in ground effect");
+  CHECK(in_effect > 5000);
 }
 
 }  // namespace cfswarm
