@@ -263,21 +263,22 @@ std::array<double, 4> VehiclePhysics::GroundEffectGains(const BodyState& truth,
   std::array<double, 4> gain = {1.0, 1.0, 1.0, 1.0};
   if (!ground_effect_ || !geometry) return gain;
   const double reach = aero_.ground_effect_max_height_m;
-  // One test for the whole drone first: every hub is within hub_reach_m_ of the CoG, so a CoG
-  // higher than that (twice, a margin for rounding) above the bound over a square holding every
-  // hub needs none of the per-hub tests below (each of which would then skip its ray too).
-  if (truth.q_WB.coeffs().squaredNorm() < 1.5) {
+  // A quaternion of squared norm below 1.5 keeps every hub within 2 hub_reach_m_ of the CoG
+  // (hub_reach_m_ itself for a unit one; the rest is a margin for rounding).
+  const bool hubs_near = truth.q_WB.coeffs().squaredNorm() < 1.5;
+  // One test for the whole drone first: a CoG higher than that above the bound over a square
+  // holding every hub needs none of the per-hub tests below (each of which would then skip its
+  // ray too).
+  if (hubs_near) {
     const Eigen::Vector2d c = truth.p_W.head<2>();
     const Eigen::Vector2d r(2 * hub_reach_m_, 2 * hub_reach_m_);
     if ((truth.p_W.z() - 2 * hub_reach_m_) - geometry->TopBound(c - r, c + r) > reach) return gain;
   }
   // Each hub's height above the first surface straight below it (+inf: none within reach).
   // Over the bare ground (no obstacles anywhere) only the hubs' heights count: their z alone
-  // (RotatedZ is the z of the full rotation, bit for bit). A quaternion of squared norm below 1.5
-  // moves a hub at most 1.5 hub_reach_m_ sideways from the CoG.
+  // (RotatedZ is the z of the full rotation, bit for bit).
   std::array<double, 4> height;
-  if (truth.q_WB.coeffs().squaredNorm() < 1.5 &&
-      geometry->OnlyGroundNear(truth.p_W, 2 * hub_reach_m_)) {
+  if (hubs_near && geometry->OnlyGroundNear(truth.p_W, 2 * hub_reach_m_)) {
     for (int i = 0; i < 4; ++i) {
       height[i] = StaticRayCaster::GroundHeightBelow(
           truth.p_W.z() + RotatedZ(truth.q_WB, rotors_.layout().p_B[i]), reach);
