@@ -587,6 +587,14 @@ int CheckAgainstAllPairs(const DownwashField& field, const DownwashField* refere
   return touched;
 }
 
+// A drone's extent (its farthest rotor from the CoG) and the field's column width for its profile,
+// as the swarm sets them.
+std::pair<double, double> FieldGeometry(const VehicleSpec& spec) {
+  const double extent = std::hypot(spec.params.arm_length_m, spec.params.rotor_height_m);
+  return {extent, MakeWake(spec.params.aero, Eigen::Vector3d::Zero(), 1, 1).MaxHorizontalReach() +
+                      2 * extent};
+}
+
 }  // namespace
 
 TEST_CASE("downwash field: the level-swarm shortcut leaves out no wake") {
@@ -597,9 +605,7 @@ TEST_CASE("downwash field: the level-swarm shortcut leaves out no wake") {
   // hash (which takes no shortcut: a far-away wake spreads the columns too wide for the grid).
   const VehicleSpec spec = ForsterSpec("cf", Eigen::Vector3d::Zero());
   const VehiclePhysics physics(spec, 1000);
-  const double extent = std::hypot(spec.params.arm_length_m, spec.params.rotor_height_m);
-  const double cell =
-      MakeWake(spec.params.aero, Eigen::Vector3d::Zero(), 1, 1).MaxHorizontalReach() + 2 * extent;
+  const auto [extent, cell] = FieldGeometry(spec);
   const Wake far = physics.MakeWake(Level({4.0e3, 3.0e3, 1.0}), HoverSpeeds(spec.params));
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> u(-1, 1), w(1500, 2600);
@@ -669,9 +675,7 @@ TEST_CASE("downwash field: a swarm that shrinks and grows between builds") {
   // gives, bit for bit, and what all pairs give.
   const VehicleSpec spec = ForsterSpec("cf", Eigen::Vector3d::Zero());
   const VehiclePhysics physics(spec, 1000);
-  const double extent = std::hypot(spec.params.arm_length_m, spec.params.rotor_height_m);
-  const double cell =
-      MakeWake(spec.params.aero, Eigen::Vector3d::Zero(), 1, 1).MaxHorizontalReach() + 2 * extent;
+  const auto [extent, cell] = FieldGeometry(spec);
   std::mt19937_64 rng(23);
   std::uniform_real_distribution<double> u(-1, 1), w(1500, 2600);
   DownwashField reused(cell, extent);
