@@ -49,6 +49,18 @@ VehicleSpec ForsterSpec(const std::string& id, const Eigen::Vector3d& p_W) {
   return spec;
 }
 
+// Static geometry of one box (and the ground slab if `ground`).
+StaticRayCaster OneBox(bool ground, const Eigen::Vector3d& center_W,
+                       const Eigen::Vector3d& size_m) {
+  StaticRayCaster geometry(ground);
+  StaticShape box;
+  box.center_W = center_W;
+  box.size_m = size_m;
+  geometry.Add({box}, 0);
+  geometry.Build();
+  return geometry;
+}
+
 BodyState Level(const Eigen::Vector3d& p_W) {
   BodyState s;
   s.p_W = p_W;
@@ -121,24 +133,14 @@ TEST_CASE(
   };
   SUBCASE("over the ground, z = 0") { check_over(StaticRayCaster(true), 0.0, 0.3, -0.2); }
   SUBCASE("over a box whose top is at z = 0.8, no ground") {
-    StaticRayCaster geometry(false);
-    StaticShape box;
-    box.center_W = {2.0, 1.0, 0.4};
-    box.size_m = {1.0, 1.0, 0.8};
-    geometry.Add({box}, 0);
-    geometry.Build();
+    const StaticRayCaster geometry = OneBox(false, {2.0, 1.0, 0.4}, {1.0, 1.0, 0.8});
     check_over(geometry, 0.8, 2.1, 0.9);
     // Beside the box nothing is below: no gain.
     const std::array<double, 4> gain = physics.GroundEffectGains(Level({4, 1, 0.85}), &geometry);
     for (double g : gain) CHECK(g == 1.0);
   }
   SUBCASE("a rotor over the box's edge gains, the others over the void do not") {
-    StaticRayCaster geometry(false);
-    StaticShape box;
-    box.center_W = {0.0, 0.0, 0.4};
-    box.size_m = {1.0, 1.0, 0.8};
-    geometry.Add({box}, 0);
-    geometry.Build();
+    const StaticRayCaster geometry = OneBox(false, {0.0, 0.0, 0.4}, {1.0, 1.0, 0.8});
     // Rotor 0 (front-right, +x -y) and 3 (front-left, +x +y) are over the box if the CoG is at
     // x = 0.5 - 0.02: their hubs are at x = 0.5 - 0.02 + 0.0325.
     const std::array<double, 4> gain =
@@ -964,12 +966,7 @@ TEST_CASE(
   const VehicleSpec spec = ForsterSpec("cf1", Eigen::Vector3d::Zero());
   const VehiclePhysics physics(spec, 1000);
   const StaticRayCaster bare(true);
-  StaticRayCaster with_far_box(true);
-  StaticShape box;
-  box.center_W = {500.0, 500.0, 1.0};
-  box.size_m = {1.0, 1.0, 2.0};
-  with_far_box.Add({box}, 0);
-  with_far_box.Build();
+  const StaticRayCaster with_far_box = OneBox(true, {500.0, 500.0, 1.0}, {1.0, 1.0, 2.0});
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> xy(-50, 50), z(-0.02, 0.6), tilt(-0.6, 0.6);
   int in_effect = 0;
